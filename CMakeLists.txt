@@ -1,0 +1,71 @@
+cmake_minimum_required(VERSION 3.22)
+project(odibr VERSION 0.1.0 LANGUAGES CXX)
+
+set(CMAKE_CXX_STANDARD 17)
+set(CMAKE_CXX_STANDARD_REQUIRED ON)
+set(CMAKE_CXX_EXTENSIONS OFF)
+set(CMAKE_EXPORT_COMPILE_COMMANDS ON)
+if(NOT CMAKE_BUILD_TYPE AND NOT CMAKE_CONFIGURATION_TYPES)
+  set(CMAKE_BUILD_TYPE Release CACHE STRING "Build type" FORCE)
+endif()
+
+option(ODIBR_BUILD_TESTS "Build the GoogleTest suite" ON)
+option(ODIBR_BUILD_BENCH "Build the Google Benchmark targets" ON)
+
+find_package(embree 3 REQUIRED)
+# Debian 12's CMake configs for OpenImageIO and OpenEXR reference packages that are not
+# their dependencies (OpenCV headers, PyImath); their pkg-config files are clean.
+find_package(PkgConfig REQUIRED)
+pkg_check_modules(OIIO REQUIRED IMPORTED_TARGET OpenImageIO)
+pkg_check_modules(OPENEXR REQUIRED IMPORTED_TARGET OpenEXR)
+find_package(TBB REQUIRED)
+find_package(Eigen3 3.3 REQUIRED NO_MODULE)
+find_package(nlohmann_json 3 REQUIRED)
+find_package(CLI11 REQUIRED)
+
+set(ODIBR_WARNINGS -Wall -Wextra)
+
+# The library: every module but the command line.
+file(GLOB_RECURSE ODIBR_LIB_SOURCES CONFIGURE_DEPENDS src/*.cpp)
+list(FILTER ODIBR_LIB_SOURCES EXCLUDE REGEX "/src/cli/")
+add_library(odibr_lib STATIC ${ODIBR_LIB_SOURCES})
+target_include_directories(odibr_lib PUBLIC include PRIVATE src)
+target_compile_options(odibr_lib PRIVATE ${ODIBR_WARNINGS})
+target_link_libraries(odibr_lib
+  PUBLIC Eigen3::Eigen TBB::tbb
+  PRIVATE embree PkgConfig::OIIO PkgConfig::OPENEXR nlohmann_json::nlohmann_json)
+
+file(GLOB ODIBR_CLI_SOURCES CONFIGURE_DEPENDS src/cli/*.cpp)
+add_executable(odibr ${ODIBR_CLI_SOURCES})
+target_compile_options(odibr PRIVATE ${ODIBR_WARNINGS})
+target_link_libraries(odibr PRIVATE odibr_lib CLI11::CLI11 nlohmann_json::nlohmann_json)
+# The binary lives at build/odibr whatever the generator.
+set_target_properties(odibr PROPERTIES RUNTIME_OUTPUT_DIRECTORY ${CMAKE_BINARY_DIR})
+
+if(ODIBR_BUILD_TESTS)
+  enable_testing()
+  find_package(GTest REQUIRED)
+  file(GLOB ODIBR_TEST_SOURCES CONFIGURE_DEPENDS tests/*.cpp)
+  add_executable(odibr_tests ${ODIBR_TEST_SOURCES})
+  target_compile_options(odibr_tests PRIVATE ${ODIBR_WARNINGS})
+  target_include_directories(odibr_tests PRIVATE src tests)
+  target_link_libraries(odibr_tests PRIVATE odibr_lib GTest::gtest GTest::gtest_main
+                                            nlohmann_json::nlohmann_json PkgConfig::OIIO)
+  target_compile_definitions(odibr_tests PRIVATE
+    ODIBR_SOURCE_DIR="${CMAKE_SOURCE_DIR}"
+    ODIBR_BINARY="$<TARGET_FILE:odibr>")
+  add_dependencies(odibr_tests odibr)
+  include(GoogleTest)
+  gtest_discover_tests(odibr_tests DISCOVERY_TIMEOUT 60 PROPERTIES TIMEOUT 600)
+endif()
+
+if(ODIBR_BUILD_BENCH)
+  find_package(benchmark REQUIRED)
+  file(GLOB ODIBR_BENCH_SOURCES CONFIGURE_DEPENDS bench/*.cpp)
+  if(ODIBR_BENCH_SOURCES)
+    add_executable(odibr_bench ${ODIBR_BENCH_SOURCES})
+    target_compile_options(odibr_bench PRIVATE ${ODIBR_WARNINGS})
+    target_include_directories(odibr_bench PRIVATE src)
+    target_link_libraries(odibr_bench PRIVATE odibr_lib benchmark::benchmark)
+  endif()
+endif()

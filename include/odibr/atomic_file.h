@@ -1,0 +1,19 @@
+#pragma once
+// Every file odibr writes appears complete or not at all: it is written under a temporary
+// name in the same folder and renamed over the target only when writing succeeded.
+
+#include <filesystem>
+#include <functional>
+#include <string>
+
+namespace odibr {
+
+// Calls write(temporary) and renames the temporary onto target; on failure the temporary
+// is removed and the exception propagates. The temporary keeps target's extension so that
+// format-by-extension writers (image codecs) pick the right format.
+void writeAtomically(const std::filesystem::path& target,
+                     const std::function<void(const std::filesystem::path& temporary)>& write);
+
+void writeTextAtomically(const std::filesystem::path& target, const std::string& text);
+
+}  // namespace odibr

@@ -1,0 +1,86 @@
+#pragma once
+// Camera models: perspective pinhole (optional radial-tangential distortion) and
+// equirectangular. Internal frame is OpenCV: x right, y down, z forward. Pixel coordinates
+// are continuous with the origin at the image's top-left corner, so the centre of pixel
+// (col, row) is (col + 0.5, row + 0.5). Depth is planar z for perspective cameras and
+// Euclidean distance for equirectangular ones.
+
+#include <optional>
+#include <string>
+
+#include "odibr/geometry.h"
+
+namespace odibr {
+
+enum class Projection { Perspective, Equirectangular };
+
+// OpenCV's radial-tangential model on normalized image coordinates (x/z, y/z).
+struct Distortion {
+    double k1 = 0, k2 = 0, p1 = 0, p2 = 0, k3 = 0;
+
+    [[nodiscard]] bool isZero() const { return k1 == 0 && k2 == 0 && p1 == 0 && p2 == 0 && k3 == 0; }
+    [[nodiscard]] Vec2d distort(const Vec2d& n) const;
+    // Inverse of distort() by Newton iteration; exact to ~1e-14 inside the valid field of view.
+    [[nodiscard]] Vec2d undistort(const Vec2d& d) const;
+};
+
+struct Camera {
+    std::string name;
+    Projection projection = Projection::Perspective;
+    int width = 0;
+    int height = 0;
+
+    // Perspective intrinsics in pixels; (cx, cy) in continuous pixel coordinates.
+    double fx = 0, fy = 0, cx = 0, cy = 0;
+    Distortion distortion;
+
+    // Equirectangular extent in degrees: longitude decreases left to right (MPEG/OMAF),
+    // latitude decreases top to bottom.
+    double hor_min_deg = -180, hor_max_deg = 180;
+    double ver_min_deg = -90, ver_max_deg = 90;
+
+    Mat3d R_wc = Mat3d::Identity();  // world-from-camera rotation (columns: camera axes in world)
+    Vec3d C = Vec3d::Zero();         // camera centre in world coordinates
+
+    double depth_near = 0, depth_far = 0;  // declared depth range in metres (0 when unknown)
+
+    [[nodiscard]] Vec3d axis() const { return R_wc.col(2); }
+    [[nodiscard]] Vec3d toCamera(const Vec3d& world) const { return R_wc.transpose() * (world - C); }
+    [[nodiscard]] Vec3d toWorld(const Vec3d& cam) const { return R_wc * cam + C; }
+    [[nodiscard]] bool contains(const Vec2d& px) const {
+        return px.x() >= 0 && px.y() >= 0 && px.x() < width && px.y() < height;
+    }
+    [[nodiscard]] bool hasFullLongitude() const {
+        return projection == Projection::Equirectangular && hor_max_deg - hor_min_deg >= 360.0;
+    }
+
+    // Camera-frame direction through a pixel: (x, y, 1) for perspective, unit for ERP.
+    [[nodiscard]] Vec3d directionCamera(const Vec2d& px) const;
+    // Pixel of a camera-frame point, or nothing when the point is behind the camera or outside
+    // the projection's angular domain (image bounds are not checked).
+    [[nodiscard]] std::optional<Vec2d> projectCamera(const Vec3d& p) const;
+    // The value a depth map of this camera stores for a camera-frame point.
+    [[nodiscard]] double depthOf(const Vec3d& p) const {
+        return projection == Projection::Perspective ? p.z() : p.norm();
+    }
+    // Camera-frame point at a pixel with a depth-map value.
+    [[nodiscard]] Vec3d unprojectCamera(const Vec2d& px, double depth) const;
+
+    [[nodiscard]] Vec3d unproject(const Vec2d& px, double depth) const {
+        return toWorld(unprojectCamera(px, depth));
+    }
+    struct Projected {
+        Vec2d pixel;
+        double depth;
+    };
+    // Projection of a world point that lands inside the image.
+    [[nodiscard]] std::optional<Projected> project(const Vec3d& world) const;
+    // Unit world-space direction of the ray through a pixel.
+    [[nodiscard]] Vec3d rayDirection(const Vec2d& px) const {
+        return (R_wc * directionCamera(px)).normalized();
+    }
+    // Whether a world-space direction falls inside the image (the camera sees that way).
+    [[nodiscard]] bool seesDirection(const Vec3d& world_dir) const;
+};
+
+}  // namespace odibr

@@ -1,0 +1,42 @@
+#pragma once
+// The MPEG immersive-video camera JSON (RVS, TMIV, OpenDIBR): reading and writing.
+// Keys read: Version, cameras[] with Name, Position, Rotation, Depth_range, Resolution,
+// Projection (Perspective | Equirectangular), Focal, Principle_point, Hor_range, Ver_range,
+// BitDepthColor, BitDepthDepth, HasInvalidDepth, NameColor, NameDepth; odibr's own optional
+// keys Distortion [k1,k2,p1,p2,k3], DepthQuantization (Inverse | Linear) and DepthType
+// (Planar | Distance, for perspective EXR depth). Unknown keys are ignored.
+
+#include <filesystem>
+#include <string>
+#include <vector>
+
+#include "odibr/camera.h"
+#include "odibr/depth_codec.h"
+
+namespace odibr {
+
+struct CameraEntry {
+    Camera camera;
+    std::string color_file;  // NameColor, relative to the JSON's folder ("" when absent)
+    std::string depth_file;  // NameDepth
+    int bit_depth_color = 8;
+    int bit_depth_depth = 16;
+    bool has_invalid_depth = false;
+    DepthQuantization depth_quantization = DepthQuantization::Inverse;
+    bool depth_is_distance = false;  // float depth stores ray length instead of planar z
+};
+
+struct CameraList {
+    std::string content_name;
+    std::vector<CameraEntry> cameras;
+};
+
+// Limits that keep a hostile file from allocating the machine away.
+constexpr int kMaxResolution = 1 << 16;
+
+[[nodiscard]] CameraList readCameraList(const std::filesystem::path& file);
+[[nodiscard]] CameraList parseCameraList(const std::string& text, const std::string& file);
+void writeCameraList(const std::filesystem::path& file, const CameraList& list);
+[[nodiscard]] std::string cameraListText(const CameraList& list);
+
+}  // namespace odibr

@@ -1,0 +1,83 @@
+#pragma once
+// The disk window of disk-based blending (Overbeck et al.; dissertation §4.6), shared by every
+// renderer. Input camera i has centre C, unit viewing axis a and a disk of radius R in its
+// viewing plane. A line from the virtual centre O along d crosses that plane at
+// P' = O + s·d, s = dot(C − O, a) / dot(d, a); rho = |P' − C|, and the camera's weight is
+//   linear:   max(1 − rho/R, 0)
+//   gaussian: exp(−rho² / (2 (R/3)²)) for rho ≤ R, else 0.
+// The weight depends on the line only, so a renderer can pick a ray's active cameras before
+// it traces anything. Lines that run parallel to the plane, or against the way the camera
+// looks (dot(d, a) ≤ 0: the camera cannot have seen anything along them), get weight 0.
+
+#include <cmath>
+#include <limits>
+#include <string>
+#include <vector>
+
+#include "odibr/camera.h"
+
+namespace odibr {
+
+enum class Falloff { Gaussian, Linear };
+
+[[nodiscard]] Falloff parseFalloff(const std::string& name);  // "gaussian" | "linear"
+[[nodiscard]] const char* falloffName(Falloff falloff);
+
+// Distance from C at which the line crosses the camera's plane; +inf when it never does in
+// the camera's direction.
+template <typename Vec>
+[[nodiscard]] inline auto windowDistance(const Vec& O, const Vec& d, const Vec& C, const Vec& a) {
+    using Scalar = typename Vec::Scalar;
+    const Scalar denom = d.dot(a);
+    const Scalar tolerance = Scalar(1e-7) * d.norm();
+    if (!(denom > tolerance)) return std::numeric_limits<Scalar>::infinity();
+    const Scalar s = (C - O).dot(a) / denom;
+    return (O + s * d - C).norm();
+}
+
+template <typename Scalar>
+[[nodiscard]] inline Scalar falloffWeight(Falloff falloff, Scalar rho, Scalar radius) {
+    if (!(rho <= radius)) return Scalar(0);
+    if (falloff == Falloff::Linear) return radius > 0 ? Scalar(1) - rho / radius : Scalar(1);
+    if (rho == 0) return Scalar(1);
+    const Scalar sigma = radius / Scalar(3);
+    return std::exp(-rho * rho / (Scalar(2) * sigma * sigma));
+}
+
+struct DiskWindow {
+    Falloff falloff = Falloff::Gaussian;
+    double radius = 0;
+
+    template <typename Vec>
+    [[nodiscard]] auto weight(const Vec& O, const Vec& d, const Vec& C, const Vec& a) const {
+        using Scalar = typename Vec::Scalar;
+        return falloffWeight<Scalar>(falloff, windowDistance(O, d, C, a), Scalar(radius));
+    }
+};
+
+// The "auto" radius (DESIGN.md): base = 0.75 (gaussian) or 0.625 (linear) × the rig's median
+// neighbour spacing, raised where needed so that every sampled ray of the requested views
+// crosses the disk of at least one camera that sees in that direction.
+struct RadiusChoice {
+    double radius = 0;          // the radius to use
+    double base = 0;            // factor × spacing
+    double needed = 0;          // smallest radius covering every coverable sampled ray
+    double spacing = 0;         // median neighbour spacing of the inputs
+    std::size_t sampled_rays = 0;
+    std::size_t unseen_rays = 0;  // rays no input camera sees at all (no radius helps)
+};
+
+// Indices of the inputs whose window some ray of `view` may cross (conservative: a bounding
+// cone of the view against the cone of lines from the view centre through each disk).
+[[nodiscard]] std::vector<int> camerasWithinWindow(const Camera& view,
+                                                   const std::vector<Camera>& inputs,
+                                                   double radius);
+// Largest angle between the view's axis and any of its rays (pi for wide equirectangular).
+[[nodiscard]] double viewHalfAngle(const Camera& view);
+
+[[nodiscard]] double baseRadiusFactor(Falloff falloff);
+[[nodiscard]] RadiusChoice chooseAutoRadius(const std::vector<Camera>& inputs,
+                                            const std::vector<Camera>& views, Falloff falloff,
+                                            int samples_per_axis = 48);
+
+}  // namespace odibr

@@ -1,0 +1,60 @@
+#pragma once
+// A light field: cameras with their colour and depth images, loaded from a folder that holds
+// an MPEG cameras.json. Colour is linear-light RGB (sRGB files are decoded on load); depth is
+// float metres, planar for perspective cameras and distance for equirectangular ones, with 0
+// wherever the file's depth is invalid.
+
+#include <cstddef>
+#include <filesystem>
+#include <string>
+#include <vector>
+
+#include "odibr/camera_json.h"
+#include "odibr/image.h"
+
+namespace odibr {
+
+struct View {
+    CameraEntry entry;
+    Image color;  // linear RGB, 3 channels
+    Image depth;  // 1 channel, 0 = invalid
+    std::size_t invalid_depth = 0;
+
+    [[nodiscard]] const Camera& camera() const { return entry.camera; }
+};
+
+struct LightField {
+    std::filesystem::path dir;
+    std::string content_name;
+    std::vector<View> views;
+
+    [[nodiscard]] std::vector<Camera> cameras() const;
+};
+
+// DIR may be a folder holding cameras.json or the path of the JSON file itself.
+[[nodiscard]] std::filesystem::path cameraFileOf(const std::filesystem::path& dir_or_file);
+
+// Loads every camera of the light field, or only those named in `only` (unknown names are an
+// error). Throws odibr::Error naming file, field and value on any bad input.
+[[nodiscard]] LightField loadLightField(const std::filesystem::path& dir_or_file,
+                                        const std::vector<std::string>& only = {});
+
+// The colour / depth file of a camera: NameColor / NameDepth, else the first that exists of
+// <Name>_color.png, <Name>.png (colour) and <Name>_depth.exr, <Name>_depth16.png,
+// <Name>_depth.png (depth).
+[[nodiscard]] std::filesystem::path colorFileOf(const std::filesystem::path& dir,
+                                                const CameraEntry& entry);
+[[nodiscard]] std::filesystem::path depthFileOf(const std::filesystem::path& dir,
+                                                const CameraEntry& entry);
+
+[[nodiscard]] Image loadColor(const std::filesystem::path& file, const CameraEntry& entry);
+// Returns depth with invalid samples set to 0 and counts them.
+[[nodiscard]] Image loadDepth(const std::filesystem::path& file, const CameraEntry& entry,
+                              std::size_t& invalid_count);
+
+// Rig statistics.
+[[nodiscard]] Vec3d rigCentre(const std::vector<Camera>& cameras);
+// Median over cameras of the distance to the nearest other camera (0 for a single camera).
+[[nodiscard]] double medianNeighbourSpacing(const std::vector<Camera>& cameras);
+
+}  // namespace odibr

@@ -1,0 +1,83 @@
+#include "odibr/camera.h"
+
+#include <cmath>
+
+namespace odibr {
+
+Vec2d Distortion::distort(const Vec2d& n) const {
+    const double x = n.x(), y = n.y();
+    const double r2 = x * x + y * y;
+    const double radial = 1 + r2 * (k1 + r2 * (k2 + r2 * k3));
+    return {x * radial + 2 * p1 * x * y + p2 * (r2 + 2 * x * x),
+            y * radial + p1 * (r2 + 2 * y * y) + 2 * p2 * x * y};
+}
+
+Vec2d Distortion::undistort(const Vec2d& d) const {
+    if (isZero()) return d;
+    Vec2d n = d;
+    for (int iteration = 0; iteration < 50; ++iteration) {
+        const double x = n.x(), y = n.y();
+        const double r2 = x * x + y * y;
+        const double radial = 1 + r2 * (k1 + r2 * (k2 + r2 * k3));
+        const double dradial = k1 + r2 * (2 * k2 + 3 * r2 * k3);  // d radial / d r2
+        Eigen::Matrix2d jacobian;
+        jacobian(0, 0) = radial + 2 * x * x * dradial + 2 * p1 * y + 6 * p2 * x;
+        jacobian(0, 1) = 2 * x * y * dradial + 2 * p1 * x + 2 * p2 * y;
+        jacobian(1, 0) = 2 * x * y * dradial + 2 * p1 * x + 2 * p2 * y;
+        jacobian(1, 1) = radial + 2 * y * y * dradial + 6 * p1 * y + 2 * p2 * x;
+        const Vec2d step = jacobian.inverse() * (distort(n) - d);
+        n -= step;
+        if (step.squaredNorm() < 1e-30) break;
+    }
+    return n;
+}
+
+Vec3d Camera::directionCamera(const Vec2d& px) const {
+    if (projection == Projection::Perspective) {
+        const Vec2d n = distortion.undistort({(px.x() - cx) / fx, (px.y() - cy) / fy});
+        return {n.x(), n.y(), 1.0};
+    }
+    const double phi = radians(hor_max_deg - px.x() / width * (hor_max_deg - hor_min_deg));
+    const double theta = radians(ver_max_deg - px.y() / height * (ver_max_deg - ver_min_deg));
+    return {-std::cos(theta) * std::sin(phi), -std::sin(theta), std::cos(theta) * std::cos(phi)};
+}
+
+std::optional<Vec2d> Camera::projectCamera(const Vec3d& p) const {
+    if (projection == Projection::Perspective) {
+        if (!(p.z() > 0)) return std::nullopt;
+        const Vec2d d = distortion.distort({p.x() / p.z(), p.y() / p.z()});
+        return Vec2d{fx * d.x() + cx, fy * d.y() + cy};
+    }
+    const double horizontal = std::hypot(p.x(), p.z());
+    if (horizontal == 0 && p.y() == 0) return std::nullopt;
+    const double phi = degrees(std::atan2(-p.x(), p.z()));
+    const double theta = degrees(std::atan2(-p.y(), horizontal));
+    double u = (hor_max_deg - phi) / (hor_max_deg - hor_min_deg) * width;
+    const double v = (ver_max_deg - theta) / (ver_max_deg - ver_min_deg) * height;
+    if (hasFullLongitude()) {
+        // The ±180° seam: wrap so that every longitude has exactly one column.
+        u = std::fmod(u, double(width));
+        if (u < 0) u += width;
+    }
+    return Vec2d{u, v};
+}
+
+Vec3d Camera::unprojectCamera(const Vec2d& px, double depth) const {
+    // directionCamera() has z = 1 for perspective (depth is planar z) and unit length for
+    // equirectangular (depth is distance), so one product serves both.
+    return directionCamera(px) * depth;
+}
+
+std::optional<Camera::Projected> Camera::project(const Vec3d& world) const {
+    const Vec3d p = toCamera(world);
+    const auto px = projectCamera(p);
+    if (!px || !contains(*px)) return std::nullopt;
+    return Projected{*px, depthOf(p)};
+}
+
+bool Camera::seesDirection(const Vec3d& world_dir) const {
+    const auto px = projectCamera(R_wc.transpose() * world_dir);
+    return px && contains(*px);
+}
+
+}  // namespace odibr

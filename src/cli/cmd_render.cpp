@@ -1,0 +1,141 @@
+// odibr render LIGHTFIELD --views VIEWS.json --out DIR: renders virtual views.
+
+#include <tbb/global_control.h>
+
+#include <chrono>
+#include <cstdio>
+#include <filesystem>
+#include <memory>
+#include <nlohmann/json.hpp>
+#include <set>
+
+#include "commands.h"
+#include "odibr/atomic_file.h"
+#include "odibr/error.h"
+#include "odibr/forward_warper.h"
+#include "odibr/lightfield.h"
+#include "options.h"
+
+namespace odibr::cli {
+
+namespace fs = std::filesystem;
+
+namespace {
+
+struct RenderArgs {
+    std::string light_field, views, out;
+    std::string method = "warp", falloff = "gaussian", radius = "auto", rounding = "hybrid";
+    float zband = kDefaultZBand;
+    std::string inputs, only;
+    int threads = 0;
+};
+
+double secondsSince(std::chrono::steady_clock::time_point start) {
+    return std::chrono::duration<double>(std::chrono::steady_clock::now() - start).count();
+}
+
+std::vector<CameraEntry> selectViews(const std::string& file, CameraList list,
+                                     const std::vector<std::string>& only) {
+    if (only.empty()) return list.cameras;
+    std::vector<CameraEntry> kept;
+    std::set<std::string> wanted(only.begin(), only.end());
+    for (auto& entry : list.cameras) {
+        if (wanted.erase(entry.camera.name)) kept.push_back(std::move(entry));
+    }
+    if (!wanted.empty()) throw Error(file, "--only", *wanted.begin(), "no view of that name");
+    return kept;
+}
+
+int runRender(const RenderArgs& args) {
+    std::unique_ptr<tbb::global_control> threads;
+    if (args.threads > 0) {
+        threads = std::make_unique<tbb::global_control>(
+            tbb::global_control::max_allowed_parallelism, std::size_t(args.threads));
+    }
+    if (args.method != "warp") throw Error("", "--method", args.method, "expected warp");
+    if (!(args.zband >= 0)) throw Error("", "--zband", std::to_string(args.zband), "expected >= 0");
+    BlendSettings blend;
+    blend.window.falloff = parseFalloff(args.falloff);
+    blend.zband = args.zband;
+    const Rounding rounding = parseRounding(args.rounding);
+    const double fixed_radius = parseRadius(args.radius);
+
+    // Everything that can fail on bad input happens before OUT is touched.
+    const auto start = std::chrono::steady_clock::now();
+    std::vector<CameraEntry> views =
+        selectViews(args.views, readCameraList(args.views), splitList(args.only));
+    const LightField lf = loadLightField(args.light_field, splitList(args.inputs));
+    std::vector<Camera> view_cameras;
+    for (const auto& v : views) view_cameras.push_back(v.camera);
+    RadiusChoice radius;
+    if (fixed_radius > 0) {
+        radius.radius = fixed_radius;
+    } else {
+        radius = chooseAutoRadius(lf.cameras(), view_cameras, blend.window.falloff);
+    }
+    blend.window.radius = radius.radius;
+    const ForwardWarper renderer(lf, blend, rounding);
+    const double setup_seconds = secondsSince(start);
+    std::printf("%zu inputs, %zu views, method %s, %s fall-off, radius %.4f m%s, setup %.3f s\n",
+                lf.views.size(), views.size(), args.method.c_str(), falloffName(blend.window.falloff),
+                radius.radius, fixed_radius > 0 ? "" : " (auto)", setup_seconds);
+
+    const fs::path out(args.out);
+    fs::create_directories(out);
+    nlohmann::json report_views = nlohmann::json::array();
+    CameraList written;
+    written.content_name = "odibr render of " + lf.content_name;
+    for (CameraEntry entry : views) {
+        const auto view_start = std::chrono::steady_clock::now();
+        const Film film = renderer.render(entry.camera);
+        const double seconds = secondsSince(view_start);
+        writeFilm(out, entry.camera.name, film);
+        std::printf("  %-28s %7.3f s  holes %6.3f %%\n", entry.camera.name.c_str(), seconds,
+                    100.0 * film.holeFraction());
+        std::fflush(stdout);
+        report_views.push_back(
+            {{"name", entry.camera.name}, {"seconds", seconds}, {"hole_fraction", film.holeFraction()}});
+        const FilmFiles files = filmFilesOf(entry.camera.name);
+        entry.color_file = files.color;
+        entry.depth_file = files.depth;
+        entry.bit_depth_color = 8;
+        written.cameras.push_back(entry);
+    }
+    writeCameraList(out / "cameras.json", written);
+    nlohmann::json report = {{"method", args.method},
+                             {"setup_seconds", setup_seconds},
+                             {"falloff", falloffName(blend.window.falloff)},
+                             {"radius", radius.radius},
+                             {"radius_auto", fixed_radius == 0},
+                             {"zband", blend.zband},
+                             {"rounding", roundingName(rounding)},
+                             {"inputs", lf.views.size()},
+                             {"views", report_views}};
+    writeTextAtomically(out / "report.json", report.dump(1) + "\n");
+    return 0;
+}
+
+}  // namespace
+
+Subcommand addRender(CLI::App& app) {
+    auto* sub = app.add_subcommand("render", "Render virtual views of a light field");
+    auto args = std::make_shared<RenderArgs>();
+    sub->add_option("LIGHTFIELD", args->light_field, "Input light field folder")->required();
+    sub->add_option("--views", args->views, "MPEG cameras.json of the virtual views")->required();
+    sub->add_option("--out", args->out, "Output folder (written as a light field)")->required();
+    sub->add_option("--method", args->method, "Renderer: warp")->capture_default_str();
+    sub->add_option("--falloff", args->falloff, "Disk fall-off: gaussian | linear")
+        ->capture_default_str();
+    sub->add_option("--radius", args->radius, "Disk radius: auto | metres")->capture_default_str();
+    sub->add_option("--rounding", args->rounding, "Warp rounding: hybrid | nearest | four")
+        ->capture_default_str();
+    sub->add_option("--zband", args->zband, "Relative depth band that blends with the nearest")
+        ->capture_default_str();
+    sub->add_option("--inputs", args->inputs, "Use only these input cameras (NAME,...)");
+    sub->add_option("--only", args->only, "Render only these views (NAME,...)");
+    sub->add_option("--threads", args->threads, "Worker threads (0 = all cores)")
+        ->capture_default_str();
+    return {sub, [args]() { return runRender(*args); }};
+}
+
+}  // namespace odibr::cli

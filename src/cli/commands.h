@@ -1,0 +1,19 @@
+#pragma once
+// The odibr subcommands. Each registers itself and its options on the application; `run` is
+// called once the command line has been parsed.
+
+#include <CLI/CLI.hpp>
+#include <functional>
+
+namespace odibr::cli {
+
+struct Subcommand {
+    CLI::App* app;
+    std::function<int()> run;
+};
+
+Subcommand addInfo(CLI::App& app);
+Subcommand addRender(CLI::App& app);
+Subcommand addEval(CLI::App& app);
+
+}  // namespace odibr::cli

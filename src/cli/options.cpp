@@ -1,0 +1,35 @@
+#include "options.h"
+
+#include <cmath>
+#include <sstream>
+
+#include "odibr/error.h"
+
+namespace odibr::cli {
+
+std::vector<std::string> splitList(const std::string& text) {
+    std::vector<std::string> items;
+    std::stringstream in(text);
+    std::string item;
+    while (std::getline(in, item, ',')) {
+        if (!item.empty()) items.push_back(item);
+    }
+    return items;
+}
+
+double parseRadius(const std::string& text) {
+    if (text == "auto") return 0.0;
+    std::size_t used = 0;
+    double value = 0;
+    try {
+        value = std::stod(text, &used);
+    } catch (const std::exception&) {
+        used = 0;
+    }
+    if (used != text.size() || !std::isfinite(value) || value <= 0) {
+        throw Error("", "--radius", text, "expected auto or a positive number of metres");
+    }
+    return value;
+}
+
+}  // namespace odibr::cli

@@ -1,0 +1,225 @@
+#include "odibr/lightfield.h"
+
+#include <tbb/parallel_for.h>
+
+#include <algorithm>
+#include <cmath>
+#include <exception>
+#include <limits>
+#include <set>
+
+#include "odibr/error.h"
+#include "odibr/image_io.h"
+
+namespace odibr {
+
+namespace fs = std::filesystem;
+
+namespace {
+
+void checkSize(const fs::path& file, const Image& image, const Camera& camera) {
+    if (image.width != camera.width || image.height != camera.height) {
+        throw Error(file.string(), "size",
+                    std::to_string(image.width) + "x" + std::to_string(image.height),
+                    "camera '" + camera.name + "' declares Resolution " +
+                        std::to_string(camera.width) + "x" + std::to_string(camera.height));
+    }
+}
+
+// Integer samples of `stored` as levels of a `declared_bits` code (values in a wider container
+// use its low bits, as MPEG tools write 10-bit data into 16-bit files).
+std::vector<std::uint32_t> levelsOf(const fs::path& file, const StoredImage& stored,
+                                    int declared_bits, const char* field) {
+    if (stored.bits < declared_bits) {
+        throw Error(file.string(), field, std::to_string(declared_bits),
+                    "the file has only " + std::to_string(stored.bits) + " bits per sample");
+    }
+    const double file_max = double((std::uint64_t(1) << stored.bits) - 1);
+    const std::uint32_t declared_max = std::uint32_t((std::uint64_t(1) << declared_bits) - 1);
+    std::vector<std::uint32_t> levels(stored.image.pixels.size());
+    for (std::size_t i = 0; i < levels.size(); ++i) {
+        const auto level = std::uint32_t(std::lround(stored.image.pixels[i] * file_max));
+        if (level > declared_max) {
+            throw Error(file.string(), field, std::to_string(declared_bits),
+                        "sample value " + std::to_string(level) + " exceeds the declared bit depth");
+        }
+        levels[i] = level;
+    }
+    return levels;
+}
+
+fs::path firstExisting(const fs::path& dir, const std::vector<std::string>& candidates) {
+    for (const auto& name : candidates) {
+        if (fs::exists(dir / name)) return dir / name;
+    }
+    return dir / candidates.front();
+}
+
+}  // namespace
+
+std::vector<Camera> LightField::cameras() const {
+    std::vector<Camera> out;
+    out.reserve(views.size());
+    for (const View& v : views) out.push_back(v.camera());
+    return out;
+}
+
+fs::path cameraFileOf(const fs::path& dir_or_file) {
+    if (fs::is_directory(dir_or_file)) return dir_or_file / "cameras.json";
+    return dir_or_file;
+}
+
+fs::path colorFileOf(const fs::path& dir, const CameraEntry& entry) {
+    if (!entry.color_file.empty()) return dir / entry.color_file;
+    const std::string& n = entry.camera.name;
+    return firstExisting(dir, {n + "_color.png", n + ".png"});
+}
+
+fs::path depthFileOf(const fs::path& dir, const CameraEntry& entry) {
+    if (!entry.depth_file.empty()) return dir / entry.depth_file;
+    const std::string& n = entry.camera.name;
+    return firstExisting(dir, {n + "_depth.exr", n + "_depth16.png", n + "_depth.png"});
+}
+
+Image loadColor(const fs::path& file, const CameraEntry& entry) {
+    StoredImage stored = readImageFile(file);
+    Image& in = stored.image;
+    checkSize(file, in, entry.camera);
+    if (in.channels > 4) {
+        throw Error(file.string(), "channels", std::to_string(in.channels),
+                    "expected 1 (grey), 2 (grey + alpha), 3 (RGB) or 4 (RGBA) channels");
+    }
+    if (!stored.is_float) {
+        // Rescale from the declared code to [0, 1], then decode sRGB.
+        const auto levels = levelsOf(file, stored, entry.bit_depth_color, "BitDepthColor");
+        const float scale = 1.0f / float((1u << entry.bit_depth_color) - 1);
+        for (std::size_t i = 0; i < levels.size(); ++i) in.pixels[i] = srgbToLinear(levels[i] * scale);
+    }
+    Image rgb(in.width, in.height, 3);
+    const int grey = in.channels <= 2;
+    for (std::size_t p = 0; p < in.pixelCount(); ++p) {
+        for (int c = 0; c < 3; ++c) {
+            const float v = in.pixels[p * in.channels + (grey ? 0 : c)];
+            if (!std::isfinite(v)) {
+                throw Error(file.string(), "pixel", std::to_string(p % in.width) + "," +
+                                                        std::to_string(p / in.width),
+                            "colour is not a finite number");
+            }
+            rgb.pixels[p * 3 + c] = v;
+        }
+    }
+    return rgb;
+}
+
+Image loadDepth(const fs::path& file, const CameraEntry& entry, std::size_t& invalid_count) {
+    StoredImage stored = readImageFile(file);
+    const Image& in = stored.image;
+    const Camera& cam = entry.camera;
+    checkSize(file, in, cam);
+    if (in.channels != 1) {
+        // Accept grey RGB(A) depth, as some exporters write it; anything else is ambiguous.
+        bool grey = in.channels <= 4;
+        for (std::size_t p = 0; grey && p < in.pixelCount(); ++p) {
+            const float* px = &in.pixels[p * in.channels];
+            grey = (px[0] == px[1] || (std::isnan(px[0]) && std::isnan(px[1]))) &&
+                   (in.channels < 3 || px[0] == px[2] || (std::isnan(px[0]) && std::isnan(px[2])));
+        }
+        if (!grey) {
+            throw Error(file.string(), "channels", std::to_string(in.channels),
+                        "expected a single-channel depth map");
+        }
+    }
+
+    Image depth(in.width, in.height, 1);
+    invalid_count = 0;
+    std::vector<std::uint32_t> levels;
+    if (!stored.is_float) levels = levelsOf(file, stored, entry.bit_depth_depth, "BitDepthDepth");
+    for (int y = 0; y < in.height; ++y) {
+        for (int x = 0; x < in.width; ++x) {
+            const std::size_t p = std::size_t(y) * in.width + x;
+            double z;
+            if (stored.is_float) {
+                z = in.pixels[p * in.channels];
+                if (entry.depth_is_distance && cam.projection == Projection::Perspective) {
+                    z /= cam.directionCamera({x + 0.5, y + 0.5}).norm();
+                }
+            } else {
+                const std::uint32_t level = levels[p * in.channels];
+                z = (entry.has_invalid_depth && level == 0)
+                        ? 0.0
+                        : dequantizeDepth(level, entry.bit_depth_depth, cam.depth_near,
+                                          cam.depth_far, entry.depth_quantization);
+            }
+            if (!isValidDepth(float(z))) {
+                ++invalid_count;
+                z = 0;
+            }
+            depth.at(x, y) = float(z);
+        }
+    }
+    return depth;
+}
+
+LightField loadLightField(const fs::path& dir_or_file, const std::vector<std::string>& only) {
+    const fs::path camera_file = cameraFileOf(dir_or_file);
+    CameraList list = readCameraList(camera_file);
+    LightField lf;
+    lf.dir = camera_file.parent_path();
+    lf.content_name = list.content_name;
+
+    if (!only.empty()) {
+        std::set<std::string> wanted(only.begin(), only.end());
+        std::vector<CameraEntry> kept;
+        for (auto& e : list.cameras) {
+            if (wanted.erase(e.camera.name)) kept.push_back(std::move(e));
+        }
+        if (!wanted.empty()) {
+            throw Error(camera_file.string(), "camera", *wanted.begin(), "no camera of that name");
+        }
+        list.cameras = std::move(kept);
+    }
+
+    lf.views.resize(list.cameras.size());
+    std::vector<std::exception_ptr> errors(list.cameras.size());
+    tbb::parallel_for(std::size_t(0), list.cameras.size(), [&](std::size_t i) {
+        try {
+            View& v = lf.views[i];
+            v.entry = list.cameras[i];
+            v.color = loadColor(colorFileOf(lf.dir, v.entry), v.entry);
+            v.depth = loadDepth(depthFileOf(lf.dir, v.entry), v.entry, v.invalid_depth);
+        } catch (...) {
+            errors[i] = std::current_exception();
+        }
+    });
+    // Report the first failing camera in file order, whatever the thread schedule.
+    for (const auto& e : errors) {
+        if (e) std::rethrow_exception(e);
+    }
+    return lf;
+}
+
+Vec3d rigCentre(const std::vector<Camera>& cameras) {
+    Vec3d sum = Vec3d::Zero();
+    for (const Camera& c : cameras) sum += c.C;
+    return cameras.empty() ? sum : Vec3d(sum / double(cameras.size()));
+}
+
+double medianNeighbourSpacing(const std::vector<Camera>& cameras) {
+    if (cameras.size() < 2) return 0.0;
+    std::vector<double> nearest(cameras.size(), std::numeric_limits<double>::infinity());
+    for (std::size_t i = 0; i < cameras.size(); ++i) {
+        for (std::size_t j = 0; j < cameras.size(); ++j) {
+            const double d = (cameras[i].C - cameras[j].C).norm();
+            // Coincident cameras (the same pose twice) say nothing about the rig's spacing.
+            if (i != j && d > 0) nearest[i] = std::min(nearest[i], d);
+        }
+    }
+    nearest.erase(std::remove(nearest.begin(), nearest.end(),
+                              std::numeric_limits<double>::infinity()),
+                  nearest.end());
+    if (nearest.empty()) return 0.0;
+    std::nth_element(nearest.begin(), nearest.begin() + nearest.size() / 2, nearest.end());
+    return nearest[nearest.size() / 2];
+}
+
+}  // namespace odibr

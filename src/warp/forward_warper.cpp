@@ -1,0 +1,220 @@
+#include "odibr/forward_warper.h"
+
+#include <tbb/blocked_range.h>
+#include <tbb/parallel_for.h>
+
+#include <algorithm>
+#include <atomic>
+#include <cmath>
+#include <cstring>
+#include <memory>
+
+#include "odibr/error.h"
+
+namespace odibr {
+
+Rounding parseRounding(const std::string& name) {
+    if (name == "nearest") return Rounding::Nearest;
+    if (name == "four") return Rounding::Four;
+    if (name == "hybrid") return Rounding::Hybrid;
+    throw Error("", "--rounding", name, "expected nearest, four or hybrid");
+}
+
+const char* roundingName(Rounding rounding) {
+    switch (rounding) {
+        case Rounding::Nearest: return "nearest";
+        case Rounding::Four: return "four";
+        case Rounding::Hybrid: return "hybrid";
+    }
+    return "?";
+}
+
+namespace {
+
+// Fixed-point accumulation: integer sums are exact and order-independent.
+constexpr double kFixedScale = 4294967296.0;  // 2^32
+constexpr float kMaxColor = 65504.0f;         // keeps sums far from int64 overflow
+
+std::int64_t fixed(double v) { return std::int64_t(std::llround(v * kFixedScale)); }
+
+struct Accumulator {
+    std::atomic<std::int64_t> w{0}, r{0}, g{0}, b{0}, z{0};
+
+    void add(double weight, const float* rgb, float depth) {
+        w.fetch_add(fixed(weight), std::memory_order_relaxed);
+        r.fetch_add(fixed(weight * std::min(rgb[0], kMaxColor)), std::memory_order_relaxed);
+        g.fetch_add(fixed(weight * std::min(rgb[1], kMaxColor)), std::memory_order_relaxed);
+        b.fetch_add(fixed(weight * std::min(rgb[2], kMaxColor)), std::memory_order_relaxed);
+        z.fetch_add(fixed(weight * depth), std::memory_order_relaxed);
+    }
+};
+
+// Positive floats order like their bit patterns, so an atomic integer min is a float min.
+void atomicMin(std::atomic<std::uint32_t>& slot, float value) {
+    std::uint32_t bits;
+    std::memcpy(&bits, &value, sizeof bits);
+    std::uint32_t current = slot.load(std::memory_order_relaxed);
+    while (bits < current && !slot.compare_exchange_weak(current, bits, std::memory_order_relaxed)) {
+    }
+}
+
+float asFloat(std::uint32_t bits) {
+    float f;
+    std::memcpy(&f, &bits, sizeof f);
+    return f;
+}
+
+// One input camera expressed in the virtual camera's frame.
+struct SourceCamera {
+    const View* view;
+    Eigen::Matrix3d view_from_input;  // rotation input camera frame → virtual camera frame
+    Vec3d input_in_view;              // input centre in the virtual camera frame
+    Vec3d view_in_input;              // virtual centre in the input camera frame
+};
+
+enum SplatClass { kNearestClass = 0, kNeighbourClass = 1 };
+
+class Splatter {
+public:
+    Splatter(const Camera& view, Rounding rounding) : m_view(view), m_rounding(rounding) {}
+
+    // Calls emit(pixel_index, splat_class, kernel_weight) for every pixel the projection at
+    // px covers.
+    template <typename Emit>
+    void forEachTarget(const Vec2d& px, Emit&& emit) const {
+        const int w = m_view.width, h = m_view.height;
+        const int nx = int(std::floor(px.x())), ny = int(std::floor(px.y()));
+        const auto tent = [&](int x, int y) {
+            return std::max(0.0, 1.0 - std::abs(px.x() - (x + 0.5))) *
+                   std::max(0.0, 1.0 - std::abs(px.y() - (y + 0.5)));
+        };
+        if (m_rounding != Rounding::Four && nx >= 0 && ny >= 0 && nx < w && ny < h) {
+            emit(std::size_t(ny) * w + nx, kNearestClass,
+                 m_rounding == Rounding::Nearest ? 1.0 : tent(nx, ny));
+        }
+        if (m_rounding == Rounding::Nearest) return;
+        const int x0 = int(std::floor(px.x() - 0.5)), y0 = int(std::floor(px.y() - 0.5));
+        const SplatClass neighbour = m_rounding == Rounding::Four ? kNearestClass : kNeighbourClass;
+        for (int dy = 0; dy < 2; ++dy) {
+            const int y = y0 + dy;
+            if (y < 0 || y >= h) continue;
+            for (int dx = 0; dx < 2; ++dx) {
+                int x = x0 + dx;
+                if (m_view.hasFullLongitude()) x = (x + w) % w;  // across the ±180° seam
+                if (x < 0 || x >= w) continue;
+                if (m_rounding == Rounding::Hybrid && x == nx && y == ny) continue;
+                emit(std::size_t(y) * w + x, neighbour, tent(x0 + dx, y));
+            }
+        }
+    }
+
+private:
+    const Camera& m_view;
+    Rounding m_rounding;
+};
+
+}  // namespace
+
+ForwardWarper::ForwardWarper(const LightField& light_field, BlendSettings blend, Rounding rounding)
+    : m_light_field(light_field),
+      m_cameras(light_field.cameras()),
+      m_blend(blend),
+      m_rounding(rounding) {}
+
+Film ForwardWarper::render(const Camera& view) const {
+    const std::vector<int> active = camerasWithinWindow(view, m_cameras, m_blend.window.radius);
+    std::vector<SourceCamera> sources;
+    for (int i : active) {
+        const Camera& in = m_cameras[i];
+        sources.push_back({&m_light_field.views[i], view.R_wc.transpose() * in.R_wc,
+                           view.toCamera(in.C), in.toCamera(view.C)});
+    }
+    // Rows of all active cameras, flattened, are the unit of parallel work.
+    std::vector<std::pair<int, int>> rows;
+    for (int s = 0; s < int(sources.size()); ++s) {
+        for (int y = 0; y < sources[s].view->camera().height; ++y) rows.emplace_back(s, y);
+    }
+
+    const std::size_t pixel_count = std::size_t(view.width) * view.height;
+    const float infinity = std::numeric_limits<float>::infinity();
+    std::uint32_t infinity_bits;
+    std::memcpy(&infinity_bits, &infinity, sizeof infinity_bits);
+    // Per pixel and splat class: the nearest depth, then the accumulated band behind it.
+    auto front = std::make_unique<std::atomic<std::uint32_t>[]>(pixel_count * 2);
+    for (std::size_t i = 0; i < pixel_count * 2; ++i) front[i].store(infinity_bits);
+    auto accumulators = std::make_unique<Accumulator[]>(pixel_count * 2);
+
+    const Splatter splatter(view, m_rounding);
+    const DiskWindow window = m_blend.window;
+
+    // Visits every sample of a row: its target pixel position, depth in the view, weight and
+    // colour. Both passes use it, so they see exactly the same samples.
+    const auto forEachSample = [&](int s, int y, auto&& visit) {
+        const SourceCamera& src = sources[s];
+        const Camera& in = src.view->camera();
+        const float* depth_row = src.view->depth.row(y);
+        const float* color_row = src.view->color.row(y);
+        const Vec3d disk_centre = Vec3d::Zero(), disk_axis(0, 0, 1);
+        for (int x = 0; x < in.width; ++x) {
+            const float z = depth_row[x];
+            if (z == 0) continue;
+            const Vec3d p_in = in.unprojectCamera({x + 0.5, y + 0.5}, z);
+            const double w = window.weight(src.view_in_input, Vec3d(p_in - src.view_in_input),
+                                           disk_centre, disk_axis);
+            if (!(w > 0)) continue;
+            const Vec3d p_view = src.view_from_input * p_in + src.input_in_view;
+            const auto px = view.projectCamera(p_view);
+            if (!px) continue;
+            visit(*px, float(view.depthOf(p_view)), w, color_row + 3 * x);
+        }
+    };
+    const auto forEachRow = [&](auto&& per_row) {
+        tbb::parallel_for(tbb::blocked_range<std::size_t>(0, rows.size(), 4),
+                          [&](const tbb::blocked_range<std::size_t>& range) {
+                              for (std::size_t r = range.begin(); r < range.end(); ++r) {
+                                  per_row(rows[r].first, rows[r].second);
+                              }
+                          });
+    };
+
+    // Pass 1: the nearest depth landing on each pixel, per class.
+    forEachRow([&](int s, int y) {
+        forEachSample(s, y, [&](const Vec2d& px, float z, double, const float*) {
+            splatter.forEachTarget(px, [&](std::size_t p, int splat_class, double) {
+                atomicMin(front[2 * p + splat_class], z);
+            });
+        });
+    });
+    // Pass 2: accumulate what lies within the z-band of that nearest depth.
+    forEachRow([&](int s, int y) {
+        forEachSample(s, y, [&](const Vec2d& px, float z, double w, const float* rgb) {
+            splatter.forEachTarget(px, [&](std::size_t p, int splat_class, double kernel) {
+                const std::size_t slot = 2 * p + splat_class;
+                if (withinZBand(z, asFloat(front[slot].load(std::memory_order_relaxed)),
+                                m_blend.zband)) {
+                    accumulators[slot].add(w * kernel, rgb, z);
+                }
+            });
+        });
+    });
+
+    Film film(view.width, view.height);
+    tbb::parallel_for(std::size_t(0), pixel_count, [&](std::size_t p) {
+        const Accumulator* acc = &accumulators[2 * p];
+        if (acc->w.load() == 0) ++acc;  // no nearest splat kept: the neighbours fill in
+        const std::int64_t w = acc->w.load();
+        if (w == 0) {
+            film.holes[p] = 1;
+            return;
+        }
+        const double inv = 1.0 / double(w);
+        film.rgb.pixels[3 * p + 0] = float(double(acc->r.load()) * inv);
+        film.rgb.pixels[3 * p + 1] = float(double(acc->g.load()) * inv);
+        film.rgb.pixels[3 * p + 2] = float(double(acc->b.load()) * inv);
+        film.depth.pixels[p] = float(double(acc->z.load()) * inv);
+        film.weight.pixels[p] = float(double(w) / kFixedScale);
+    });
+    return film;
+}
+
+}  // namespace odibr

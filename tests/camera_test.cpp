@@ -1,0 +1,196 @@
+// Camera conventions, each proven against an independent statement of it.
+
+#include <gtest/gtest.h>
+
+#include <fstream>
+#include <nlohmann/json.hpp>
+#include <random>
+
+#include "odibr/camera.h"
+#include "odibr/camera_convert.h"
+#include "odibr/camera_json.h"
+#include "test_support.h"
+
+namespace odibr {
+namespace {
+
+Camera perspective(int w, int h, double fx, double fy, double cx, double cy) {
+    Camera c;
+    c.width = w, c.height = h, c.fx = fx, c.fy = fy, c.cx = cx, c.cy = cy;
+    return c;
+}
+
+Camera equirect(int w, int h) {
+    Camera c;
+    c.projection = Projection::Equirectangular;
+    c.width = w, c.height = h;
+    return c;
+}
+
+void expectNear(const Mat3d& a, const Mat3d& b, double tolerance) {
+    EXPECT_LT((a - b).cwiseAbs().maxCoeff(), tolerance) << a << "\nvs\n" << b;
+}
+
+// The shared dataset states every camera twice: MPEG JSON and explicit OpenCV K, R, t. The
+// OpenCV pixel is computed here straight from the matrices, not through odibr's conversions.
+void checkMpegAgainstOpenCv(const std::filesystem::path& dir) {
+    const CameraList mpeg = readCameraList(dir / "cameras.json");
+    std::ifstream in(dir / "cameras_opencv.json");
+    const auto opencv = nlohmann::json::parse(in);
+    ASSERT_EQ(opencv["cameras"].size(), mpeg.cameras.size());
+    std::mt19937 rng(7);
+    std::uniform_real_distribution<double> coordinate(-4, 4);
+    int checked = 0;
+    double worst = 0;
+    for (const auto& cv : opencv["cameras"]) {
+        const auto it = std::find_if(mpeg.cameras.begin(), mpeg.cameras.end(), [&](auto& e) {
+            return e.camera.name == cv["name"].get<std::string>();
+        });
+        ASSERT_NE(it, mpeg.cameras.end());
+        const Camera& cam = it->camera;
+        Mat3d K, R;
+        Vec3d t;
+        for (int r = 0; r < 3; ++r) {
+            t[r] = cv["t"][r];
+            for (int c = 0; c < 3; ++c) K(r, c) = cv["K"][r][c], R(r, c) = cv["R"][r][c];
+        }
+        for (int n = 0; n < 2000; ++n) {
+            const Vec3d X(coordinate(rng), coordinate(rng), coordinate(rng));
+            const Vec3d x = R * X + t;
+            if (x.z() < 0.1) continue;
+            const Vec2d cv_pixel(K(0, 0) * x.x() / x.z() + K(0, 2),
+                                 K(1, 1) * x.y() / x.z() + K(1, 2));
+            const auto mine = cam.projectCamera(cam.toCamera(X));
+            ASSERT_TRUE(mine.has_value());
+            // OpenCV puts pixel centres on integers, odibr on half-integers.
+            worst = std::max(worst, (*mine - Vec2d(0.5, 0.5) - cv_pixel).norm());
+            EXPECT_NEAR(cam.depthOf(cam.toCamera(X)), x.z(), 1e-9);
+            ++checked;
+        }
+    }
+    EXPECT_GT(checked, 1000);
+    EXPECT_LT(worst, 1e-6) << "max pixel difference between MPEG and OpenCV readings";
+}
+
+TEST(CameraConventions, MpegJsonMatchesExplicitOpenCvMatricesOnRig) {
+    ODIBR_REQUIRE_SHARED(dir, "classroom_ico42_256");
+    checkMpegAgainstOpenCv(dir);
+}
+
+TEST(CameraConventions, MpegJsonMatchesExplicitOpenCvMatricesOnGroundTruthViews) {
+    ODIBR_REQUIRE_SHARED(dir, "classroom_ico42_256");
+    checkMpegAgainstOpenCv(dir / "gt");
+}
+
+TEST(CameraConventions, MpegAxesYawLeftPitchDownRollClockwise) {
+    // Camera looks along world +X at zero rotation; yaw 90 turns it to +Y (left).
+    Mat3d R = worldFromCameraFromMpeg({0, 0, 0});
+    EXPECT_LT((R.col(2) - Vec3d(1, 0, 0)).norm(), 1e-12);  // forward
+    EXPECT_LT((R.col(0) - Vec3d(0, -1, 0)).norm(), 1e-12);  // image right = world −Y
+    EXPECT_LT((R.col(1) - Vec3d(0, 0, -1)).norm(), 1e-12);  // image down = world −Z
+    R = worldFromCameraFromMpeg({90, 0, 0});
+    EXPECT_LT((R.col(2) - Vec3d(0, 1, 0)).norm(), 1e-12);
+    R = worldFromCameraFromMpeg({0, 30, 0});  // positive pitch looks down
+    EXPECT_NEAR(R.col(2).z(), -std::sin(radians(30)), 1e-12);
+    R = worldFromCameraFromMpeg({0, 0, 90});  // roll about the forward axis
+    EXPECT_LT((R.col(2) - Vec3d(1, 0, 0)).norm(), 1e-12);
+    EXPECT_LT((R.col(0) - Vec3d(0, 0, -1)).norm(), 1e-12);
+}
+
+TEST(CameraConventions, MpegAnglesRoundTripIncludingGimbalLock) {
+    std::mt19937 rng(3);
+    std::uniform_real_distribution<double> yaw(-179, 179), pitch(-89, 89), roll(-179, 179);
+    for (int i = 0; i < 500; ++i) {
+        const YawPitchRoll a{yaw(rng), pitch(rng), roll(rng)};
+        const YawPitchRoll b = mpegFromWorldFromCamera(worldFromCameraFromMpeg(a));
+        EXPECT_NEAR(a.yaw_deg, b.yaw_deg, 1e-9);
+        EXPECT_NEAR(a.pitch_deg, b.pitch_deg, 1e-9);
+        EXPECT_NEAR(a.roll_deg, b.roll_deg, 1e-9);
+    }
+    for (const double p : {90.0, -90.0}) {
+        for (const double r : {0.0, 30.0, 180.0}) {
+            const Mat3d R = worldFromCameraFromMpeg({40, p, r});
+            expectNear(worldFromCameraFromMpeg(mpegFromWorldFromCamera(R)), R, 1e-12);
+        }
+    }
+    const Mat3d flipped = worldFromCameraFromMpeg({10, 20, 180});
+    expectNear(worldFromCameraFromMpeg(mpegFromWorldFromCamera(flipped)), flipped, 1e-12);
+}
+
+TEST(CameraConventions, OpenCvAndOpenGlRoundTrips) {
+    Camera c = perspective(640, 480, 500, 510, 321.5, 238.25);
+    c.R_wc = worldFromCameraFromMpeg({33, -12, 5});
+    c.C = Vec3d(1.5, -2, 0.25);
+
+    Camera from_cv = perspective(640, 480, 0, 0, 0, 0);
+    setPoseFromOpenCv(from_cv, toOpenCv(c));
+    setIntrinsicsFromOpenCvK(from_cv, toOpenCvK(c));
+    expectNear(from_cv.R_wc, c.R_wc, 1e-12);
+    EXPECT_LT((from_cv.C - c.C).norm(), 1e-12);
+    EXPECT_DOUBLE_EQ(from_cv.cx, c.cx);
+    EXPECT_DOUBLE_EQ(toOpenCvK(c)(0, 2), 321.0);  // integer pixel centres
+
+    Camera from_gl;
+    setPoseFromOpenGl(from_gl, toOpenGlCameraToWorld(c));
+    expectNear(from_gl.R_wc, c.R_wc, 1e-12);
+    // OpenGL cameras look down their −Z axis with +Y up.
+    const Mat4d gl = toOpenGlCameraToWorld(c);
+    EXPECT_LT((-gl.block<3, 1>(0, 2) - c.axis()).norm(), 1e-12);
+    EXPECT_LT((gl.block<3, 1>(0, 1) + c.R_wc.col(1)).norm(), 1e-12);
+}
+
+TEST(CameraConventions, PixelCentresAreHalfIntegers) {
+    const Camera c = perspective(4, 2, 2, 2, 2, 1);
+    // The principal point at (W/2, H/2) is the corner shared by the four central pixels.
+    const auto px = c.projectCamera({0, 0, 1});
+    EXPECT_DOUBLE_EQ(px->x(), 2.0);
+    EXPECT_DOUBLE_EQ(px->y(), 1.0);
+    const Vec3d d = c.directionCamera({0.5, 0.5});  // centre of pixel (0, 0)
+    EXPECT_DOUBLE_EQ(d.x(), -0.75);
+    EXPECT_DOUBLE_EQ(d.y(), -0.25);
+}
+
+TEST(CameraProjection, PerspectiveProjectUnprojectIdentity) {
+    Camera c = perspective(320, 200, 250, 260, 161.3, 97.2);
+    c.R_wc = worldFromCameraFromMpeg({12, 7, -3});
+    c.C = Vec3d(0.3, -0.2, 1.1);
+    for (const bool distorted : {false, true}) {
+        if (distorted) c.distortion = {-0.21, 0.05, 0.001, -0.0015, -0.004};
+        for (int y = 0; y < c.height; y += 7) {
+            for (int x = 0; x < c.width; x += 7) {
+                const Vec2d px(x + 0.5, y + 0.5);
+                const double depth = 0.3 + 0.01 * x;
+                const auto back = c.project(c.unproject(px, depth));
+                ASSERT_TRUE(back.has_value());
+                EXPECT_LT((back->pixel - px).norm(), 1e-9) << x << "," << y;
+                EXPECT_NEAR(back->depth, depth, 1e-12 * depth);
+            }
+        }
+    }
+}
+
+TEST(CameraProjection, EquirectangularProjectUnprojectIdentityAndAxes) {
+    Camera c = equirect(64, 32);
+    c.R_wc = worldFromCameraFromMpeg({-40, 10, 0});
+    for (int y = 0; y < c.height; ++y) {
+        for (int x = 0; x < c.width; ++x) {
+            const Vec2d px(x + 0.5, y + 0.5);
+            const auto back = c.project(c.unproject(px, 2.5));
+            ASSERT_TRUE(back.has_value());
+            EXPECT_LT((back->pixel - px).norm(), 1e-9);
+            EXPECT_NEAR(back->depth, 2.5, 1e-12);  // equirectangular depth is distance
+        }
+    }
+    // The image centre looks forward; the left quarter looks left (MPEG longitude +90°).
+    const Camera e = equirect(64, 32);
+    EXPECT_LT((e.directionCamera({32, 16}) - Vec3d(0, 0, 1)).norm(), 1e-12);
+    EXPECT_LT((e.directionCamera({16, 16}) - Vec3d(-1, 0, 0)).norm(), 1e-12);
+    EXPECT_LT((e.directionCamera({32, 0}) - Vec3d(0, -1, 0)).norm(), 1e-12);  // top = up
+    // Straight back lands on the seam column 0 exactly once.
+    const auto seam = e.projectCamera({0, 0, -1});
+    EXPECT_GE(seam->x(), 0.0);
+    EXPECT_LT(seam->x(), 64.0);
+}
+
+}  // namespace
+}  // namespace odibr

@@ -1,0 +1,53 @@
+#include "test_support.h"
+
+#include <unistd.h>
+
+#include <array>
+#include <cstdio>
+#include <fstream>
+#include <sstream>
+
+namespace odibr::test {
+
+namespace fs = std::filesystem;
+
+fs::path sharedDataset(const std::string& name) {
+    const fs::path dir = fs::path(ODIBR_SOURCE_DIR) / ".." / "shared" / "data" / name;
+    return fs::exists(dir / "cameras.json") ? fs::canonical(dir) : fs::path();
+}
+
+ScratchDir::ScratchDir(const std::string& label) {
+    static int counter = 0;
+    m_path = fs::temp_directory_path() /
+             ("odibr-test-" + std::to_string(::getpid()) + "-" + std::to_string(counter++) + "-" +
+              label);
+    fs::remove_all(m_path);
+    fs::create_directories(m_path);
+}
+
+ScratchDir::~ScratchDir() {
+    std::error_code ignored;
+    fs::remove_all(m_path, ignored);
+}
+
+CliResult runOdibr(const std::string& arguments) {
+    const ScratchDir capture("cli");
+    const fs::path out = capture / "stdout", err = capture / "stderr";
+    const std::string command = std::string(ODIBR_BINARY) + " " + arguments + " >" + out.string() +
+                                " 2>" + err.string();
+    const int status = std::system(command.c_str());
+    return {WIFEXITED(status) ? WEXITSTATUS(status) : -1, readText(out), readText(err)};
+}
+
+void writeText(const fs::path& file, const std::string& text) {
+    std::ofstream(file, std::ios::binary) << text;
+}
+
+std::string readText(const fs::path& file) {
+    std::ifstream in(file, std::ios::binary);
+    std::ostringstream text;
+    text << in.rdbuf();
+    return text.str();
+}
+
+}  // namespace odibr::test

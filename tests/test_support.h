@@ -1,0 +1,45 @@
+#pragma once
+// Helpers shared by the tests: data locations, scratch folders, running the CLI.
+
+#include <gtest/gtest.h>
+
+#include <filesystem>
+#include <string>
+
+namespace odibr::test {
+
+// ../shared/data/<name> beside the checkout, or an empty path when absent.
+std::filesystem::path sharedDataset(const std::string& name);
+
+// A fresh, empty folder under the build's scratch space, removed when the object dies.
+class ScratchDir {
+public:
+    explicit ScratchDir(const std::string& label);
+    ~ScratchDir();
+    ScratchDir(const ScratchDir&) = delete;
+    ScratchDir& operator=(const ScratchDir&) = delete;
+    [[nodiscard]] const std::filesystem::path& path() const { return m_path; }
+    [[nodiscard]] std::filesystem::path operator/(const std::string& name) const {
+        return m_path / name;
+    }
+
+private:
+    std::filesystem::path m_path;
+};
+
+struct CliResult {
+    int exit_code;
+    std::string out;  // stdout
+    std::string err;  // stderr
+};
+// Runs the odibr binary with the given argument string (shell syntax).
+CliResult runOdibr(const std::string& arguments);
+
+void writeText(const std::filesystem::path& file, const std::string& text);
+std::string readText(const std::filesystem::path& file);
+
+}  // namespace odibr::test
+
+#define ODIBR_REQUIRE_SHARED(var, name)                                       \
+    const std::filesystem::path var = ::odibr::test::sharedDataset(name);     \
+    if (var.empty()) GTEST_SKIP() << "../shared/data/" << name << " is absent"

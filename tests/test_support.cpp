@@ -3,6 +3,7 @@
 #include <unistd.h>
 
 #include <array>
+#include <atomic>
 #include <cstdio>
 #include <fstream>
 #include <sstream>
@@ -17,7 +18,7 @@ fs::path sharedDataset(const std::string& name) {
 }
 
 ScratchDir::ScratchDir(const std::string& label) {
-    static int counter = 0;
+    static std::atomic<int> counter{0};  // runOdibr may be called from several threads
     m_path = fs::temp_directory_path() /
              ("odibr-test-" + std::to_string(::getpid()) + "-" + std::to_string(counter++) + "-" +
               label);

@@ -6,6 +6,7 @@
 // keys Distortion [k1,k2,p1,p2,k3], DepthQuantization (Inverse | Linear) and DepthType
 // (Planar | Distance, for perspective EXR depth). Unknown keys are ignored.
 
+#include <cstdint>
 #include <filesystem>
 #include <string>
 #include <vector>
@@ -31,8 +32,10 @@ struct CameraList {
     std::vector<CameraEntry> cameras;
 };
 
-// Limits that keep a hostile file from allocating the machine away.
+// Limits that keep a hostile file from allocating the machine away (a camera's image also has at
+// most kMaxImagePixels pixels, see image_io.h).
 constexpr int kMaxResolution = 1 << 16;
+constexpr std::uintmax_t kMaxCameraFileBytes = std::uintmax_t(256) << 20;
 
 [[nodiscard]] CameraList readCameraList(const std::filesystem::path& file);
 [[nodiscard]] CameraList parseCameraList(const std::string& text, const std::string& file);

@@ -67,13 +67,23 @@ struct RadiusChoice {
     std::size_t unseen_rays = 0;  // rays no input camera sees at all (no radius helps)
 };
 
-// Indices of the inputs whose window some ray of `view` may cross (conservative: a bounding
-// cone of the view against the cone of lines from the view centre through each disk).
-[[nodiscard]] std::vector<int> camerasWithinWindow(const Camera& view,
+// A cone that holds every ray of a view, or of a rectangle of its pixels.
+struct ViewCone {
+    Vec3d apex;
+    Vec3d axis;  // unit
+    double half_angle;
+};
+[[nodiscard]] ViewCone viewCone(const Camera& view);
+// Pixels [x0, x1) × [y0, y1) of the view.
+[[nodiscard]] ViewCone pixelRegionCone(const Camera& view, int x0, int y0, int x1, int y1);
+
+// Indices of the inputs (all of them, or those listed in `among`) whose window some ray of
+// the cone may cross: a conservative test of the cone against the cone of lines from its apex
+// through each disk, and against the directions the camera looks.
+[[nodiscard]] std::vector<int> camerasWithinWindow(const ViewCone& cone,
                                                    const std::vector<Camera>& inputs,
-                                                   double radius);
-// Largest angle between the view's axis and any of its rays (pi for wide equirectangular).
-[[nodiscard]] double viewHalfAngle(const Camera& view);
+                                                   double radius,
+                                                   const std::vector<int>* among = nullptr);
 
 [[nodiscard]] double baseRadiusFactor(Falloff falloff);
 [[nodiscard]] RadiusChoice chooseAutoRadius(const std::vector<Camera>& inputs,

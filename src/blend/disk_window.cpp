@@ -20,48 +20,77 @@ const char* falloffName(Falloff falloff) {
     return falloff == Falloff::Gaussian ? "gaussian" : "linear";
 }
 
-double viewHalfAngle(const Camera& view) {
-    if (view.projection == Projection::Equirectangular) return kPi;
-    // The widest ray lies on the border (also with distortion, which is monotonic in radius
-    // over any sensible field of view); sample the border densely and add a pixel's margin.
-    const Vec3d axis(0, 0, 1);
-    double widest = 0;
-    const int steps = 64;
-    for (int i = 0; i <= steps; ++i) {
-        const double t = double(i) / steps;
-        for (const Vec2d& px : {Vec2d(t * view.width, 0), Vec2d(t * view.width, view.height),
-                               Vec2d(0, t * view.height), Vec2d(view.width, t * view.height)}) {
-            const Vec3d d = view.directionCamera(px).normalized();
-            widest = std::max(widest, std::acos(std::clamp(d.dot(axis), -1.0, 1.0)));
-        }
-    }
-    const double pixel = 2.0 / std::min(view.fx, view.fy);
-    return std::min(kPi, widest + pixel + 1e-3);
+namespace {
+
+double angleBetween(const Vec3d& a, const Vec3d& b) {
+    return std::acos(std::clamp(a.dot(b), -1.0, 1.0));
 }
 
-std::vector<int> camerasWithinWindow(const Camera& view, const std::vector<Camera>& inputs,
-                                     double radius) {
-    const double view_half = viewHalfAngle(view);
-    const Vec3d view_axis = view.axis();
-    const auto angle = [](const Vec3d& a, const Vec3d& b) {
-        return std::acos(std::clamp(a.dot(b), -1.0, 1.0));
-    };
+}  // namespace
+
+ViewCone pixelRegionCone(const Camera& view, int x0, int y0, int x1, int y1) {
+    const Vec3d apex = view.C;
+    if (view.projection == Projection::Equirectangular &&
+        (x1 - x0) * (view.hor_max_deg - view.hor_min_deg) / view.width > 90.0) {
+        return {apex, view.axis(), kPi};  // too wide for a useful cone
+    }
+    // The widest rays of a pixel rectangle lie on its border (the projections are monotonic
+    // over any rectangle narrower than a hemisphere); sample the border's pixel corners.
+    std::vector<Vec3d> border;
+    const int steps_x = std::min(x1 - x0, 64), steps_y = std::min(y1 - y0, 64);
+    for (int i = 0; i <= steps_x; ++i) {
+        const double x = x0 + double(x1 - x0) * i / steps_x;
+        border.push_back(view.rayDirection({x, double(y0)}));
+        border.push_back(view.rayDirection({x, double(y1)}));
+    }
+    for (int j = 0; j <= steps_y; ++j) {
+        const double y = y0 + double(y1 - y0) * j / steps_y;
+        border.push_back(view.rayDirection({double(x0), y}));
+        border.push_back(view.rayDirection({double(x1), y}));
+    }
+    Vec3d sum = Vec3d::Zero();
+    for (const Vec3d& d : border) sum += d;
+    if (sum.norm() < 1e-9) return {apex, view.axis(), kPi};
+    const Vec3d axis = sum.normalized();
+    double widest = 0;
+    for (const Vec3d& d : border) widest = std::max(widest, angleBetween(axis, d));
+    // Margin: the largest angle between neighbouring border samples covers the rays between.
+    double gap = 0;
+    for (std::size_t k = 2; k < border.size(); ++k) {
+        gap = std::max(gap, angleBetween(border[k], border[k - 2]));
+    }
+    return {apex, axis, std::min(kPi, widest + gap + 1e-6)};
+}
+
+ViewCone viewCone(const Camera& view) {
+    return pixelRegionCone(view, 0, 0, view.width, view.height);
+}
+
+std::vector<int> camerasWithinWindow(const ViewCone& cone, const std::vector<Camera>& inputs,
+                                     double radius, const std::vector<int>* among) {
     std::vector<int> active;
-    for (int i = 0; i < int(inputs.size()); ++i) {
+    const auto consider = [&](int i) {
         const Camera& in = inputs[i];
         // Some ray must run the way the camera looks (dot(d, a) > 0).
-        if (angle(view_axis, in.axis()) >= kPi / 2 + view_half) continue;
-        const Vec3d to_centre = in.C - view.C;
+        if (angleBetween(cone.axis, in.axis()) >= kPi / 2 + cone.half_angle) return;
+        const Vec3d to_centre = in.C - cone.apex;
         const double distance = to_centre.norm();
         if (distance > radius) {
             // Lines through the disk lie within asin(R / distance) of the line to C, taken
-            // either way along it (the crossing may lie behind the view centre).
+            // either way along it (the crossing may lie behind the apex).
             const Vec3d u = to_centre / distance;
-            const double cone = std::asin(radius / distance);
-            if (angle(view_axis, u) > view_half + cone && angle(view_axis, -u) > view_half + cone)
-                continue;
+            const double disk = std::asin(radius / distance);
+            if (angleBetween(cone.axis, u) > cone.half_angle + disk &&
+                angleBetween(cone.axis, -u) > cone.half_angle + disk) {
+                return;
+            }
         }
         active.push_back(i);
+    };
+    if (among) {
+        for (int i : *among) consider(i);
+    } else {
+        for (int i = 0; i < int(inputs.size()); ++i) consider(i);
     }
     return active;
 }

@@ -3,6 +3,7 @@
 #include <tbb/global_control.h>
 
 #include <chrono>
+#include <cmath>
 #include <cstdio>
 #include <filesystem>
 #include <memory>
@@ -13,6 +14,7 @@
 #include "odibr/atomic_file.h"
 #include "odibr/error.h"
 #include "odibr/forward_warper.h"
+#include "odibr/ray_renderer.h"
 #include "odibr/lightfield.h"
 #include "options.h"
 
@@ -24,11 +26,35 @@ namespace {
 
 struct RenderArgs {
     std::string light_field, views, out;
-    std::string method = "warp", falloff = "gaussian", radius = "auto", rounding = "hybrid";
+    std::string method = "ray", falloff = "gaussian", radius = "auto", rounding = "hybrid";
     float zband = kDefaultZBand;
     std::string inputs, only;
     int threads = 0;
+    std::string max_memory;
+    int edge_samples = 3;
 };
+
+// "512M", "8G", "1.5G" or plain bytes → bytes; "" → 0 (the default budget).
+std::size_t parseBytes(const std::string& text) {
+    if (text.empty()) return 0;
+    std::size_t used = 0;
+    double value = -1;
+    try {
+        value = std::stod(text, &used);
+    } catch (const std::exception&) {
+        used = 0;
+    }
+    const std::string unit = text.substr(used);
+    const double scale = unit.empty() ? 1.0
+                         : unit == "K" ? 1024.0
+                         : unit == "M" ? 1024.0 * 1024
+                         : unit == "G" ? 1024.0 * 1024 * 1024
+                                       : -1.0;
+    if (used == 0 || scale < 0 || !(value > 0) || !std::isfinite(value)) {
+        throw Error("", "--max-memory", text, "expected a size such as 512M or 8G");
+    }
+    return std::size_t(value * scale);
+}
 
 double secondsSince(std::chrono::steady_clock::time_point start) {
     return std::chrono::duration<double>(std::chrono::steady_clock::now() - start).count();
@@ -47,13 +73,21 @@ std::vector<CameraEntry> selectViews(const std::string& file, CameraList list,
 }
 
 int runRender(const RenderArgs& args) {
+    if (args.threads < 0) {
+        throw Error("", "--threads", std::to_string(args.threads), "expected 0 (all cores) or more");
+    }
     std::unique_ptr<tbb::global_control> threads;
     if (args.threads > 0) {
         threads = std::make_unique<tbb::global_control>(
             tbb::global_control::max_allowed_parallelism, std::size_t(args.threads));
     }
-    if (args.method != "warp") throw Error("", "--method", args.method, "expected warp");
-    if (!(args.zband >= 0)) throw Error("", "--zband", std::to_string(args.zband), "expected >= 0");
+    if (args.method != "warp" && args.method != "ray") {
+        throw Error("", "--method", args.method, "expected ray or warp");
+    }
+    const std::size_t max_memory = parseBytes(args.max_memory);
+    if (!(args.zband >= 0) || !std::isfinite(args.zband)) {
+        throw Error("", "--zband", std::to_string(args.zband), "expected a finite number >= 0");
+    }
     BlendSettings blend;
     blend.window.falloff = parseFalloff(args.falloff);
     blend.zband = args.zband;
@@ -61,6 +95,9 @@ int runRender(const RenderArgs& args) {
     const double fixed_radius = parseRadius(args.radius);
 
     // Everything that can fail on bad input happens before OUT is touched.
+    if (fs::exists(args.out) && !fs::is_directory(args.out)) {
+        throw Error("", "--out", args.out, "exists and is not a folder");
+    }
     const auto start = std::chrono::steady_clock::now();
     std::vector<CameraEntry> views =
         selectViews(args.views, readCameraList(args.views), splitList(args.only));
@@ -74,7 +111,20 @@ int runRender(const RenderArgs& args) {
         radius = chooseAutoRadius(lf.cameras(), view_cameras, blend.window.falloff);
     }
     blend.window.radius = radius.radius;
-    const ForwardWarper renderer(lf, blend, rounding);
+    std::unique_ptr<Renderer> renderer;
+    const RayRenderer* ray = nullptr;
+    if (args.method == "warp") {
+        renderer = std::make_unique<ForwardWarper>(lf, blend, rounding);
+    } else {
+        RaySettings settings;
+        settings.blend = blend;
+        settings.max_memory_bytes = max_memory;
+        settings.edge_samples_per_axis = args.edge_samples;
+        auto r = std::make_unique<RayRenderer>(lf, settings);
+        r->prepare(view_cameras);
+        ray = r.get();
+        renderer = std::move(r);
+    }
     const double setup_seconds = secondsSince(start);
     std::printf("%zu inputs, %zu views, method %s, %s fall-off, radius %.4f m%s, setup %.3f s\n",
                 lf.views.size(), views.size(), args.method.c_str(), falloffName(blend.window.falloff),
@@ -87,7 +137,7 @@ int runRender(const RenderArgs& args) {
     written.content_name = "odibr render of " + lf.content_name;
     for (CameraEntry entry : views) {
         const auto view_start = std::chrono::steady_clock::now();
-        const Film film = renderer.render(entry.camera);
+        const Film film = renderer->render(entry.camera);
         const double seconds = secondsSince(view_start);
         writeFilm(out, entry.camera.name, film);
         std::printf("  %-28s %7.3f s  holes %6.3f %%\n", entry.camera.name.c_str(), seconds,
@@ -111,6 +161,15 @@ int runRender(const RenderArgs& args) {
                              {"rounding", roundingName(rounding)},
                              {"inputs", lf.views.size()},
                              {"views", report_views}};
+    if (ray) {
+        const RayStats stats = ray->stats();
+        report["ray"] = {{"scene_builds", stats.scene_builds},
+                         {"surfels", stats.surfels},
+                         {"scene_bytes_peak", stats.scene_bytes_peak},
+                         {"build_seconds", stats.build_seconds},
+                         {"active_cameras_per_ray",
+                          stats.rays ? double(stats.camera_rays) / double(stats.rays) : 0.0}};
+    }
     writeTextAtomically(out / "report.json", report.dump(1) + "\n");
     return 0;
 }
@@ -123,7 +182,8 @@ Subcommand addRender(CLI::App& app) {
     sub->add_option("LIGHTFIELD", args->light_field, "Input light field folder")->required();
     sub->add_option("--views", args->views, "MPEG cameras.json of the virtual views")->required();
     sub->add_option("--out", args->out, "Output folder (written as a light field)")->required();
-    sub->add_option("--method", args->method, "Renderer: warp")->capture_default_str();
+    sub->add_option("--method", args->method, "Renderer: ray (surfels) | warp (forward warping)")
+        ->capture_default_str();
     sub->add_option("--falloff", args->falloff, "Disk fall-off: gaussian | linear")
         ->capture_default_str();
     sub->add_option("--radius", args->radius, "Disk radius: auto | metres")->capture_default_str();
@@ -133,6 +193,12 @@ Subcommand addRender(CLI::App& app) {
         ->capture_default_str();
     sub->add_option("--inputs", args->inputs, "Use only these input cameras (NAME,...)");
     sub->add_option("--only", args->only, "Render only these views (NAME,...)");
+    sub->add_option("--edge-samples", args->edge_samples,
+                    "Ray renderer: n × n colour rays for pixels on a depth edge (1 = off)")
+        ->capture_default_str()
+        ->check(CLI::Range(1, 8));
+    sub->add_option("--max-memory", args->max_memory,
+                    "Budget for surfel scenes, e.g. 8G (default: half the machine's memory)");
     sub->add_option("--threads", args->threads, "Worker threads (0 = all cores)")
         ->capture_default_str();
     return {sub, [args]() { return runRender(*args); }};

@@ -1,14 +1,16 @@
 #include "odibr/camera_json.h"
 
+#include <algorithm>
 #include <cmath>
 #include <fstream>
 #include <nlohmann/json.hpp>
 #include <set>
-#include <sstream>
+#include <iterator>
 
 #include "odibr/atomic_file.h"
 #include "odibr/camera_convert.h"
 #include "odibr/error.h"
+#include "odibr/image_io.h"
 
 namespace odibr {
 
@@ -20,6 +22,18 @@ namespace {
 std::string shortDump(const json& value) {
     std::string text = value.dump();
     return text.size() > 80 ? text.substr(0, 77) + "..." : text;
+}
+
+bool hasControlCharacter(const std::string& text) {
+    return std::any_of(text.begin(), text.end(),
+                       [](char c) { return (unsigned char)(c) < 0x20 || c == 0x7f; });
+}
+
+// Camera names also name files (<Name>_color.png, a render's <Name>.png): one plain file-name
+// component.
+bool isPlainName(const std::string& name) {
+    return !name.empty() && name != "." && name != ".." && !hasControlCharacter(name) &&
+           name.find_first_of("/\\") == std::string::npos;
 }
 
 // Reads the fields of one camera object and names file, camera and key in every error.
@@ -64,13 +78,13 @@ public:
     [[nodiscard]] int integer(const char* key, int fallback, int lo, int hi) const {
         if (!has(key)) return fallback;
         const json& v = m_object.at(key);
-        if (!v.is_number_integer()) throw error(key, "expected an integer");
-        const auto i = v.get<long long>();
-        if (i < lo || i > hi) {
+        const double d = v.is_number() ? v.get<double>() : 0.5;
+        if (d != std::floor(d)) throw error(key, "expected an integer");
+        if (d < lo || d > hi) {
             throw error(key, "out of range [" + std::to_string(lo) + ", " + std::to_string(hi) +
                                  "]");
         }
-        return int(i);
+        return int(d);
     }
 
     [[nodiscard]] bool boolean(const char* key, bool fallback) const {
@@ -86,7 +100,9 @@ public:
         if (!has(key)) return "";
         const std::string name = text(key);
         const fs::path path(name);
-        if (name.empty() || path.is_absolute()) throw error(key, "expected a relative file name");
+        if (name.empty() || path.is_absolute() || hasControlCharacter(name)) {
+            throw error(key, "expected a relative file name");
+        }
         for (const auto& part : path) {
             if (part == "..") throw error(key, "file name leaves the dataset folder");
         }
@@ -99,13 +115,94 @@ private:
     std::string m_label;
 };
 
+// Where the parser is in the document ("cameras[3].Position[1]"), so that a syntax error names
+// the field it broke; also refuses documents nested deeper than a camera list ever is, and
+// duplicate keys (which JSON readers resolve differently).
+class JsonPath {
+public:
+    explicit JsonPath(const std::string& file) : m_file(file) {}
+
+    void track(int depth, json::parse_event_t event, const json& parsed) {
+        using E = json::parse_event_t;
+        switch (event) {
+            case E::object_start:
+            case E::array_start:
+                if (depth >= kMaxDepth) {
+                    throw Error(m_file, text(), "", "JSON nested deeper than " +
+                                                        std::to_string(kMaxDepth) + " levels");
+                }
+                m_frames.push_back({event == E::array_start, 0, "", {}});
+                break;
+            case E::key:
+                if (!m_frames.empty()) {
+                    Frame& f = m_frames.back();
+                    f.key = parsed.get<std::string>();
+                    if (!f.keys.insert(f.key).second) {
+                        throw Error(m_file, text(), "", "duplicate key");
+                    }
+                }
+                break;
+            case E::object_end:
+            case E::array_end:
+                if (!m_frames.empty()) m_frames.pop_back();
+                next();
+                break;
+            case E::value: next(); break;
+        }
+    }
+
+    [[nodiscard]] std::string text() const {
+        std::string out;
+        for (const Frame& f : m_frames) {
+            if (out.size() > kMaxText) return out + "...";
+            if (f.is_array) {
+                out += "[" + std::to_string(f.index) + "]";
+            } else if (!f.key.empty()) {
+                out += (out.empty() ? "" : ".") + f.key;
+            }
+        }
+        return out;
+    }
+
+private:
+    static constexpr int kMaxDepth = 64;
+    static constexpr std::size_t kMaxText = 60;
+    struct Frame {
+        bool is_array;
+        std::size_t index;
+        std::string key;
+        std::set<std::string> keys;
+    };
+    void next() {
+        if (!m_frames.empty() && m_frames.back().is_array) ++m_frames.back().index;
+    }
+
+    const std::string& m_file;
+    std::vector<Frame> m_frames;
+};
+
+// nlohmann's messages start with "[json.exception.<kind>.<id>] "; the rest is the reason.
+Error jsonError(const std::string& file, const std::string& where, const json::exception& e) {
+    std::string reason = e.what();
+    const auto bracket = reason.find("] ");
+    if (bracket != std::string::npos) reason = reason.substr(bracket + 2);
+    // "number overflow parsing '1e999'": the value is known, the reason is its range.
+    const auto quote = reason.find('\'');
+    if (e.id == 406 && quote != std::string::npos && reason.back() == '\'') {
+        return Error(file, where, reason.substr(quote + 1, reason.size() - quote - 2),
+                     "number out of range");
+    }
+    return Error(file, where, "", "malformed JSON: " + reason);
+}
+
 CameraEntry readCamera(const std::string& file, const json& object, std::size_t index) {
     if (!object.is_object()) {
         throw Error(file, "cameras[" + std::to_string(index) + "]", shortDump(object),
                     "expected an object");
     }
     std::string label = "cameras[" + std::to_string(index) + "]";
-    if (object.contains("Name") && object.at("Name").is_string()) {
+    if (object.contains("Name") && object.at("Name").is_string() &&
+        isPlainName(object.at("Name").get<std::string>())) {
         label = "camera '" + object.at("Name").get<std::string>() + "'";
     }
     const CameraReader r(file, object, label);
@@ -113,7 +210,9 @@ CameraEntry readCamera(const std::string& file, const json& object, std::size_t 
     CameraEntry entry;
     Camera& cam = entry.camera;
     cam.name = r.text("Name");
-    if (cam.name.empty()) throw r.error("Name", "empty camera name");
+    if (!isPlainName(cam.name)) {
+        throw r.error("Name", "expected a non-empty name without '/', '\\' or control characters");
+    }
 
     const std::string projection = r.text("Projection");
     if (projection == "Perspective") {
@@ -134,6 +233,10 @@ CameraEntry readCamera(const std::string& file, const json& object, std::size_t 
     }
     cam.width = int(resolution[0]);
     cam.height = int(resolution[1]);
+    if (std::size_t(cam.width) * std::size_t(cam.height) > kMaxImagePixels) {
+        throw r.error("Resolution",
+                      "more than " + std::to_string(kMaxImagePixels) + " pixels in one image");
+    }
 
     cam.C = r.numbers<3>("Position");
     const Vec3d rotation = r.numbers<3>("Rotation");
@@ -203,11 +306,15 @@ CameraEntry readCamera(const std::string& file, const json& object, std::size_t 
 }  // namespace
 
 CameraList parseCameraList(const std::string& text, const std::string& file) {
+    JsonPath path(file);
     json root;
     try {
-        root = json::parse(text);
-    } catch (const json::parse_error& e) {
-        throw Error(file, "", "", std::string("malformed JSON: ") + e.what());
+        root = json::parse(text, [&path](int depth, json::parse_event_t event, json& parsed) {
+            path.track(depth, event, parsed);
+            return true;
+        });
+    } catch (const json::exception& e) {
+        throw jsonError(file, path.text(), e);
     }
     if (!root.is_object()) throw Error(file, "", "", "expected a JSON object at the top level");
     if (!root.contains("cameras")) throw Error(file, "cameras", "", "missing key");
@@ -223,8 +330,8 @@ CameraList parseCameraList(const std::string& text, const std::string& file) {
     for (std::size_t i = 0; i < cameras.size(); ++i) {
         CameraEntry entry = readCamera(file, cameras[i], i);
         if (!names.insert(entry.camera.name).second) {
-            throw Error(file, "camera '" + entry.camera.name + "' Name", "\"" + entry.camera.name + "\"",
-                        "duplicate camera name");
+            throw Error(file, "cameras[" + std::to_string(i) + "] Name",
+                        "\"" + entry.camera.name + "\"", "duplicate camera name");
         }
         list.cameras.push_back(std::move(entry));
     }
@@ -232,11 +339,20 @@ CameraList parseCameraList(const std::string& text, const std::string& file) {
 }
 
 CameraList readCameraList(const fs::path& file) {
+    std::error_code ec;
+    if (!fs::is_regular_file(file, ec)) {
+        throw Error(file.string(), "", "",
+                    fs::exists(file, ec) ? "not a regular file" : "file not found");
+    }
+    const auto bytes = fs::file_size(file, ec);
+    if (ec || bytes > kMaxCameraFileBytes) {
+        throw Error(file.string(), "", std::to_string(bytes) + " bytes",
+                    "larger than " + std::to_string(kMaxCameraFileBytes) + " bytes");
+    }
     std::ifstream in(file, std::ios::binary);
     if (!in) throw Error(file.string(), "", "", "cannot open file");
-    std::ostringstream text;
-    text << in.rdbuf();
-    return parseCameraList(text.str(), file.string());
+    const std::string text(std::istreambuf_iterator<char>(in), {});
+    return parseCameraList(text, file.string());
 }
 
 std::string cameraListText(const CameraList& list) {

@@ -3,7 +3,12 @@
 #include <OpenImageIO/imageio.h>
 
 #include <algorithm>
+#include <array>
 #include <cmath>
+#include <cstdint>
+#include <cstring>
+#include <fstream>
+#include <vector>
 
 #include "odibr/atomic_file.h"
 #include "odibr/error.h"
@@ -12,30 +17,121 @@ namespace odibr {
 
 namespace fs = std::filesystem;
 
-StoredImage readImageFile(const fs::path& file) {
-    if (!fs::is_regular_file(file)) throw Error(file.string(), "", "", "file not found");
+namespace {
+
+// OpenImageIO's messages can span lines; odibr reports one line per error.
+std::string firstLine(const std::string& text) {
+    const std::string line = text.substr(0, text.find('\n'));
+    return line.empty() ? std::string("unknown error") : line;
+}
+
+std::string sizeText(long long width, long long height) {
+    return std::to_string(width) + "x" + std::to_string(height);
+}
+
+std::uint32_t crc32Update(std::uint32_t crc, const unsigned char* data, std::size_t size) {
+    static const auto table = [] {
+        std::array<std::uint32_t, 256> t{};
+        for (std::uint32_t n = 0; n < 256; ++n) {
+            std::uint32_t c = n;
+            for (int k = 0; k < 8; ++k) c = (c & 1u) ? 0xedb88320u ^ (c >> 1) : c >> 1;
+            t[n] = c;
+        }
+        return t;
+    }();
+    for (std::size_t i = 0; i < size; ++i) crc = table[(crc ^ data[i]) & 0xffu] ^ (crc >> 8);
+    return crc;
+}
+
+// libpng (under OpenImageIO 2.4) prints its own message on stderr when a PNG is truncated or
+// corrupt, before odibr reports the error. The chunk structure of a PNG (lengths, CRCs, IHDR
+// first, IEND last) is therefore checked here first, streaming, without allocating what the
+// file declares. Files that are not PNGs are left to OpenImageIO.
+void checkPngChunks(const fs::path& file, const std::string& field) {
+    std::ifstream in(file, std::ios::binary);
+    unsigned char head[8];
+    static const unsigned char kSignature[8] = {0x89, 'P', 'N', 'G', '\r', '\n', 0x1a, '\n'};
+    if (!in.read(reinterpret_cast<char*>(head), 8) || std::memcmp(head, kSignature, 8) != 0) {
+        return;
+    }
+    const auto bigEndian = [](const unsigned char* b) {
+        return std::uint32_t(b[0]) << 24 | std::uint32_t(b[1]) << 16 | std::uint32_t(b[2]) << 8 |
+               std::uint32_t(b[3]);
+    };
+    std::vector<unsigned char> buffer(1 << 16);
+    for (bool first = true;; first = false) {
+        if (!in.read(reinterpret_cast<char*>(head), 8)) {
+            throw Error(file.string(), field, "", "truncated PNG (no IEND chunk)");
+        }
+        const std::uint32_t length = bigEndian(head);
+        const std::string type(reinterpret_cast<const char*>(head + 4), 4);
+        if (length > 0x7fffffffu || (first && type != "IHDR")) {
+            throw Error(file.string(), field, "", "corrupt PNG (bad chunk " + type + ")");
+        }
+        std::uint32_t crc = crc32Update(0xffffffffu, head + 4, 4);
+        for (std::uint32_t left = length; left > 0;) {
+            const std::uint32_t n = std::min<std::uint32_t>(left, std::uint32_t(buffer.size()));
+            if (!in.read(reinterpret_cast<char*>(buffer.data()), n)) {
+                throw Error(file.string(), field, "", "truncated PNG (in chunk " + type + ")");
+            }
+            crc = crc32Update(crc, buffer.data(), n);
+            left -= n;
+        }
+        if (!in.read(reinterpret_cast<char*>(head), 4)) {
+            throw Error(file.string(), field, "", "truncated PNG (in chunk " + type + ")");
+        }
+        if (bigEndian(head) != (crc ^ 0xffffffffu)) {
+            throw Error(file.string(), field, "", "corrupt PNG (CRC mismatch in chunk " + type + ")");
+        }
+        if (type == "IEND") return;
+    }
+}
+
+}  // namespace
+
+StoredImage readImageFile(const fs::path& file, const std::string& field,
+                          const ImageHeaderCheck& check) {
+    std::error_code ec;
+    if (!fs::is_regular_file(file, ec)) {
+        throw Error(file.string(), field, "",
+                    fs::exists(file, ec) ? "not a regular file" : "file not found");
+    }
+    if (fs::file_size(file, ec) == 0) throw Error(file.string(), field, "", "empty file");
+    checkPngChunks(file, field);
     auto input = OIIO::ImageInput::open(file.string());
-    if (!input) throw Error(file.string(), "", "", "cannot read image: " + OIIO::geterror());
+    if (!input) {
+        throw Error(file.string(), field, "", "cannot read image: " + firstLine(OIIO::geterror()));
+    }
     const OIIO::ImageSpec& spec = input->spec();
-    if (spec.width <= 0 || spec.height <= 0 || spec.nchannels <= 0 || spec.depth != 1) {
-        throw Error(file.string(), "size",
-                    std::to_string(spec.width) + "x" + std::to_string(spec.height),
-                    "not a 2-D image");
+    const std::string size = sizeText(spec.width, spec.height);
+    if (spec.width <= 0 || spec.height <= 0 || spec.nchannels <= 0 || spec.depth != 1 ||
+        spec.deep) {
+        throw Error(file.string(), field.empty() ? "size" : field + " size", size,
+                    "not a flat 2-D image");
     }
-    if (std::size_t(spec.width) * spec.height > kMaxImagePixels) {
-        throw Error(file.string(), "size",
-                    std::to_string(spec.width) + "x" + std::to_string(spec.height),
-                    "image too large");
+    const std::size_t pixels = std::size_t(spec.width) * std::size_t(spec.height);
+    if (pixels > kMaxImagePixels || pixels * std::size_t(spec.nchannels) > kMaxImageSamples) {
+        throw Error(file.string(), field.empty() ? "size" : field + " size",
+                    size + "x" + std::to_string(spec.nchannels), "image too large");
     }
-    StoredImage stored;
-    stored.is_float = spec.format.basetype == OIIO::TypeDesc::FLOAT ||
+    ImageHeader header;
+    header.width = spec.width;
+    header.height = spec.height;
+    header.channels = spec.nchannels;
+    header.is_float = spec.format.basetype == OIIO::TypeDesc::FLOAT ||
                       spec.format.basetype == OIIO::TypeDesc::HALF ||
                       spec.format.basetype == OIIO::TypeDesc::DOUBLE;
-    stored.bits = spec.get_int_attribute("oiio:BitsPerSample", int(spec.format.size() * 8));
+    header.bits = spec.get_int_attribute("oiio:BitsPerSample", int(spec.format.size() * 8));
+    if (check) check(header);
+
+    StoredImage stored;
+    stored.is_float = header.is_float;
+    stored.bits = header.bits;
     stored.image = Image(spec.width, spec.height, spec.nchannels);
     if (!input->read_image(0, 0, 0, spec.nchannels, OIIO::TypeDesc::FLOAT,
                            stored.image.pixels.data())) {
-        throw Error(file.string(), "", "", "cannot decode image: " + input->geterror());
+        throw Error(file.string(), field, "",
+                    "cannot decode image: " + firstLine(input->geterror()));
     }
     return stored;
 }

@@ -17,33 +17,63 @@ namespace fs = std::filesystem;
 
 namespace {
 
-void checkSize(const fs::path& file, const Image& image, const Camera& camera) {
-    if (image.width != camera.width || image.height != camera.height) {
-        throw Error(file.string(), "size",
-                    std::to_string(image.width) + "x" + std::to_string(image.height),
-                    "camera '" + camera.name + "' declares Resolution " +
-                        std::to_string(camera.width) + "x" + std::to_string(camera.height));
-    }
+std::string sizeText(int width, int height) {
+    return std::to_string(width) + "x" + std::to_string(height);
+}
+
+// What a camera's colour or depth file is, for error messages.
+std::string fieldOf(const CameraEntry& entry, const char* what) {
+    return "camera '" + entry.camera.name + "' " + what;
+}
+
+// The header checks shared by colour and depth, made before any pixel is decoded: the size the
+// camera declares, a channel layout odibr knows (1 grey, 2 grey + alpha, 3 RGB, 4 RGBA) and, for
+// integer files, at least the declared bits per sample.
+ImageHeaderCheck headerCheck(const fs::path& file, const CameraEntry& entry, const char* what,
+                             int declared_bits, const char* bits_key) {
+    return [&file, &entry, what, declared_bits, bits_key](const ImageHeader& header) {
+        const Camera& camera = entry.camera;
+        if (header.width != camera.width || header.height != camera.height) {
+            throw Error(file.string(), fieldOf(entry, what) + " size",
+                        sizeText(header.width, header.height),
+                        "the camera declares Resolution " + sizeText(camera.width, camera.height));
+        }
+        if (header.channels > 4) {
+            throw Error(file.string(), fieldOf(entry, what) + " channels",
+                        std::to_string(header.channels),
+                        "expected 1 (grey), 2 (grey + alpha), 3 (RGB) or 4 (RGBA) channels");
+        }
+        if (!header.is_float && header.bits < declared_bits) {
+            throw Error(file.string(), "camera '" + camera.name + "' " + bits_key,
+                        std::to_string(declared_bits),
+                        "the file has only " + std::to_string(header.bits) + " bits per sample");
+        }
+    };
 }
 
 // Integer samples of `stored` as levels of a `declared_bits` code (values in a wider container
-// use its low bits, as MPEG tools write 10-bit data into 16-bit files).
+// use its low bits, as MPEG tools write 10-bit data into 16-bit files): the first `used`
+// channels of every pixel, in order.
 std::vector<std::uint32_t> levelsOf(const fs::path& file, const StoredImage& stored,
-                                    int declared_bits, const char* field) {
-    if (stored.bits < declared_bits) {
-        throw Error(file.string(), field, std::to_string(declared_bits),
-                    "the file has only " + std::to_string(stored.bits) + " bits per sample");
-    }
+                                    const CameraEntry& entry, int declared_bits,
+                                    const char* bits_key, int used) {
+    const Image& in = stored.image;
     const double file_max = double((std::uint64_t(1) << stored.bits) - 1);
     const std::uint32_t declared_max = std::uint32_t((std::uint64_t(1) << declared_bits) - 1);
-    std::vector<std::uint32_t> levels(stored.image.pixels.size());
-    for (std::size_t i = 0; i < levels.size(); ++i) {
-        const auto level = std::uint32_t(std::lround(stored.image.pixels[i] * file_max));
-        if (level > declared_max) {
-            throw Error(file.string(), field, std::to_string(declared_bits),
-                        "sample value " + std::to_string(level) + " exceeds the declared bit depth");
+    std::vector<std::uint32_t> levels(in.pixelCount() * std::size_t(used));
+    for (std::size_t p = 0; p < in.pixelCount(); ++p) {
+        for (int c = 0; c < used; ++c) {
+            const auto level =
+                std::uint32_t(std::lround(in.pixels[p * in.channels + c] * file_max));
+            if (level > declared_max) {
+                throw Error(file.string(), "camera '" + entry.camera.name + "' " + bits_key,
+                            std::to_string(declared_bits),
+                            "sample value " + std::to_string(level) + " at pixel " +
+                                std::to_string(p % in.width) + "," +
+                                std::to_string(p / in.width) + " exceeds the declared bit depth");
+            }
+            levels[p * used + c] = level;
         }
-        levels[i] = level;
     }
     return levels;
 }
@@ -82,28 +112,31 @@ fs::path depthFileOf(const fs::path& dir, const CameraEntry& entry) {
 }
 
 Image loadColor(const fs::path& file, const CameraEntry& entry) {
-    StoredImage stored = readImageFile(file);
-    Image& in = stored.image;
-    checkSize(file, in, entry.camera);
-    if (in.channels > 4) {
-        throw Error(file.string(), "channels", std::to_string(in.channels),
-                    "expected 1 (grey), 2 (grey + alpha), 3 (RGB) or 4 (RGBA) channels");
-    }
-    if (!stored.is_float) {
+    const int bits = entry.bit_depth_color;
+    const StoredImage stored = readImageFile(
+        file, fieldOf(entry, "colour"), headerCheck(file, entry, "colour", bits, "BitDepthColor"));
+    const Image& in = stored.image;
+    const int used = in.channels <= 2 ? 1 : 3;  // alpha is ignored
+    std::vector<float> values(in.pixelCount() * std::size_t(used));
+    if (stored.is_float) {
+        for (std::size_t p = 0; p < in.pixelCount(); ++p) {
+            for (int c = 0; c < used; ++c) values[p * used + c] = in.pixels[p * in.channels + c];
+        }
+    } else {
         // Rescale from the declared code to [0, 1], then decode sRGB.
-        const auto levels = levelsOf(file, stored, entry.bit_depth_color, "BitDepthColor");
-        const float scale = 1.0f / float((1u << entry.bit_depth_color) - 1);
-        for (std::size_t i = 0; i < levels.size(); ++i) in.pixels[i] = srgbToLinear(levels[i] * scale);
+        const auto levels = levelsOf(file, stored, entry, bits, "BitDepthColor", used);
+        const float scale = 1.0f / float((1u << bits) - 1);
+        for (std::size_t i = 0; i < levels.size(); ++i) values[i] = srgbToLinear(levels[i] * scale);
     }
     Image rgb(in.width, in.height, 3);
-    const int grey = in.channels <= 2;
     for (std::size_t p = 0; p < in.pixelCount(); ++p) {
         for (int c = 0; c < 3; ++c) {
-            const float v = in.pixels[p * in.channels + (grey ? 0 : c)];
+            const float v = values[p * used + (used == 1 ? 0 : c)];
             if (!std::isfinite(v)) {
-                throw Error(file.string(), "pixel", std::to_string(p % in.width) + "," +
-                                                        std::to_string(p / in.width),
-                            "colour is not a finite number");
+                throw Error(file.string(),
+                            fieldOf(entry, "colour") + " pixel " + std::to_string(p % in.width) +
+                                "," + std::to_string(p / in.width),
+                            std::to_string(v), "colour is not a finite number");
             }
             rgb.pixels[p * 3 + c] = v;
         }
@@ -112,28 +145,35 @@ Image loadColor(const fs::path& file, const CameraEntry& entry) {
 }
 
 Image loadDepth(const fs::path& file, const CameraEntry& entry, std::size_t& invalid_count) {
-    StoredImage stored = readImageFile(file);
+    const int bits = entry.bit_depth_depth;
+    const StoredImage stored = readImageFile(
+        file, fieldOf(entry, "depth"), headerCheck(file, entry, "depth", bits, "BitDepthDepth"));
     const Image& in = stored.image;
     const Camera& cam = entry.camera;
-    checkSize(file, in, cam);
     if (in.channels != 1) {
-        // Accept grey RGB(A) depth, as some exporters write it; anything else is ambiguous.
-        bool grey = in.channels <= 4;
-        for (std::size_t p = 0; grey && p < in.pixelCount(); ++p) {
+        // Extra channels are accepted only where they carry nothing: grey RGB (as some exporters
+        // write depth) and an opaque alpha. Anything else is ambiguous.
+        const int colours = in.channels <= 2 ? 1 : 3;
+        const bool alpha = in.channels == 2 || in.channels == 4;
+        const auto same = [](float a, float b) { return a == b || (std::isnan(a) && std::isnan(b)); };
+        for (std::size_t p = 0; p < in.pixelCount(); ++p) {
             const float* px = &in.pixels[p * in.channels];
-            grey = (px[0] == px[1] || (std::isnan(px[0]) && std::isnan(px[1]))) &&
-                   (in.channels < 3 || px[0] == px[2] || (std::isnan(px[0]) && std::isnan(px[2])));
-        }
-        if (!grey) {
-            throw Error(file.string(), "channels", std::to_string(in.channels),
-                        "expected a single-channel depth map");
+            const bool grey = colours == 1 || (same(px[0], px[1]) && same(px[0], px[2]));
+            if (!grey || (alpha && px[in.channels - 1] != 1.0f)) {
+                throw Error(file.string(), fieldOf(entry, "depth") + " channels",
+                            std::to_string(in.channels),
+                            std::string("expected a single-channel depth map (pixel ") +
+                                std::to_string(p % in.width) + "," +
+                                std::to_string(p / in.width) +
+                                (grey ? " is not opaque)" : " is not grey)"));
+            }
         }
     }
 
     Image depth(in.width, in.height, 1);
     invalid_count = 0;
     std::vector<std::uint32_t> levels;
-    if (!stored.is_float) levels = levelsOf(file, stored, entry.bit_depth_depth, "BitDepthDepth");
+    if (!stored.is_float) levels = levelsOf(file, stored, entry, bits, "BitDepthDepth", 1);
     for (int y = 0; y < in.height; ++y) {
         for (int x = 0; x < in.width; ++x) {
             const std::size_t p = std::size_t(y) * in.width + x;
@@ -144,11 +184,11 @@ Image loadDepth(const fs::path& file, const CameraEntry& entry, std::size_t& inv
                     z /= cam.directionCamera({x + 0.5, y + 0.5}).norm();
                 }
             } else {
-                const std::uint32_t level = levels[p * in.channels];
+                const std::uint32_t level = levels[p];
                 z = (entry.has_invalid_depth && level == 0)
                         ? 0.0
-                        : dequantizeDepth(level, entry.bit_depth_depth, cam.depth_near,
-                                          cam.depth_far, entry.depth_quantization);
+                        : dequantizeDepth(level, bits, cam.depth_near, cam.depth_far,
+                                          entry.depth_quantization);
             }
             if (!isValidDepth(float(z))) {
                 ++invalid_count;

@@ -1,23 +1,14 @@
-#include "odibr/metrics.h"
-
-#include <algorithm>
 #include <cmath>
 #include <limits>
-#include <stdexcept>
+
+#include "metrics/image_pair.h"
+#include "odibr/metrics.h"
 
 namespace odibr {
-namespace {
-
-int quantize8(float v) { return int(std::lround(std::clamp(v, 0.0f, 1.0f) * 255.0f)); }
-
-}  // namespace
 
 double psnr8(const Image& prediction, const Image& reference,
              const std::vector<std::uint8_t>& excluded) {
-    if (prediction.width != reference.width || prediction.height != reference.height ||
-        prediction.channels < 3 || reference.channels < 3) {
-        throw std::invalid_argument("psnr8: images differ in size or are not RGB");
-    }
+    metrics_detail::requireSamePixels("psnr8", prediction, reference, 3, excluded);
     double sum = 0;
     std::size_t count = 0;
     for (std::size_t p = 0; p < prediction.pixelCount(); ++p) {

@@ -122,7 +122,7 @@ ForwardWarper::ForwardWarper(const LightField& light_field, BlendSettings blend,
       m_rounding(rounding) {}
 
 Film ForwardWarper::render(const Camera& view) const {
-    const std::vector<int> active = camerasWithinWindow(view, m_cameras, m_blend.window.radius);
+    const std::vector<int> active = camerasWithinWindow(viewCone(view), m_cameras, m_blend.window.radius);
     std::vector<SourceCamera> sources;
     for (int i : active) {
         const Camera& in = m_cameras[i];

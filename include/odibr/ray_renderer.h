@@ -1,0 +1,61 @@
+#pragma once
+// The surfel ray renderer, odibr's main renderer. Every input view's valid pixels are a set of
+// oriented-disc surfels in an Embree scene of their own. For each ray of the virtual camera
+// the renderer finds the cameras whose disk window the ray crosses, takes the first surfel
+// hit in each of their scenes, samples that camera's colour where the hit projects
+// (bilinear over the pixels that lie on the hit surfel's surface, so colour never bleeds
+// across depth edges), and blends the hits within the z-band of the nearest with the
+// fall-off weights. Tiles of the image run in parallel; scenes are built lazily, only for
+// cameras a requested view can activate, and kept under a memory budget.
+
+#include <cstddef>
+#include <memory>
+
+#include "odibr/lightfield.h"
+#include "odibr/renderer.h"
+#include "odibr/surfels.h"
+
+namespace odibr {
+
+struct RaySettings {
+    BlendSettings blend;
+    SurfelSettings surfels;
+    std::size_t max_memory_bytes = 0;  // scene budget; 0 = a share of the machine's memory
+    int tile_size = 16;
+    // Colour of pixels on a depth edge of the view from n × n stratified rays (1: the centre
+    // ray only); depth always comes from the centre ray.
+    int edge_samples_per_axis = 3;
+};
+
+// A share of physical memory that leaves room for images and the rest of the process.
+[[nodiscard]] std::size_t defaultMemoryBudget();
+
+struct RayStats {
+    std::size_t rays = 0;         // primary rays
+    std::size_t camera_rays = 0;  // first-hit queries issued (rays × active cameras)
+    std::size_t scene_builds = 0;
+    std::size_t surfels = 0;
+    std::size_t scene_bytes_peak = 0;
+    double build_seconds = 0;
+};
+
+class RayRenderer final : public Renderer {
+public:
+    RayRenderer(const LightField& light_field, RaySettings settings);
+    ~RayRenderer() override;
+
+    [[nodiscard]] Film render(const Camera& view) const override;
+    // The first-hit queries of render() alone (no colour, no blending), for benchmarks;
+    // returns the number of hits.
+    [[nodiscard]] std::size_t traceOnly(const Camera& view) const;
+    // Builds the scenes that these views can activate, ahead of rendering them, when they fit
+    // in the memory budget together.
+    void prepare(const std::vector<Camera>& views) const;
+    [[nodiscard]] RayStats stats() const;
+
+private:
+    struct Impl;
+    std::unique_ptr<Impl> m_impl;
+};
+
+}  // namespace odibr

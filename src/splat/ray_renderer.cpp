@@ -1,0 +1,388 @@
+#include "odibr/ray_renderer.h"
+
+#include <tbb/parallel_for.h>
+#include <unistd.h>
+
+#include <algorithm>
+#include <atomic>
+#include <cmath>
+
+#include "embree_scene.h"
+#include "scene_cache.h"
+
+namespace odibr {
+
+std::size_t defaultMemoryBudget() {
+    const long pages = ::sysconf(_SC_PHYS_PAGES), page = ::sysconf(_SC_PAGE_SIZE);
+    const std::size_t physical = pages > 0 && page > 0 ? std::size_t(pages) * std::size_t(page)
+                                                       : std::size_t(8) << 30;
+    return physical / 2;
+}
+
+namespace {
+
+// Relative blending weight of a colour sampled wholly from pixels that touch a depth edge.
+constexpr double kEdgeColourWeight = 0.1;
+
+// A camera whose pixels cover k times the view pixel's area on the surface weighs k^-2.
+constexpr double kResolutionPower = 4.0;
+
+// Grazing angles beyond ≈ 80° count as 80° when comparing footprints, as for surfel radii.
+constexpr double kMinCosine = 0.17;
+
+// The angular size of a pixel (its diagonal), for the footprint of a view pixel on a surface.
+double pixelAngle(const Camera& view, int x, int y) {
+    return std::hypot(
+        (view.rayDirection({x + 1.0, y + 0.5}) - view.rayDirection({x + 0.0, y + 0.5})).norm(),
+        (view.rayDirection({x + 0.5, y + 1.0}) - view.rayDirection({x + 0.5, y + 0.0})).norm());
+}
+
+struct ActiveCamera {
+    float weight;
+    int slot;  // index into the view's scene list
+};
+
+struct CameraHit {
+    float t;
+    float weight;
+    int slot;
+    unsigned surfel;
+};
+
+// Catmull-Rom weights of the samples at offsets −1, 0, 1, 2 for a fraction t in [0, 1).
+void catmullRom(double t, double* w) {
+    const double t2 = t * t, t3 = t2 * t;
+    w[0] = 0.5 * (-t3 + 2 * t2 - t);
+    w[1] = 0.5 * (3 * t3 - 5 * t2 + 2);
+    w[2] = 0.5 * (-3 * t3 + 4 * t2 + t);
+    w[3] = 0.5 * (t3 - t2);
+}
+
+// Colour of an input view at a continuous pixel, from the pixels that lie on the plane of the
+// hit surfel: bicubic (Catmull-Rom) when all 4 × 4 neighbours do, else bilinear over those of
+// the 2 × 2 that do; false when none does. `confidence` is the bilinear share of pixels
+// untouched by depth edges, whose colours are not mixed with another surface's.
+bool sampleOnSurface(const View& view, const std::vector<std::uint8_t>& edge_pixels,
+                     const Vec2d& px, const Vec3d& plane_point, const Vec3d& plane_normal,
+                     float edge_threshold, float* rgb, float& confidence) {
+    const Camera& cam = view.camera();
+    const double fx = px.x() - 0.5, fy = px.y() - 0.5;
+    const int x0 = int(std::floor(fx)), y0 = int(std::floor(fy));
+    const double ax = fx - x0, ay = fy - y0;
+    const double plane = plane_point.dot(plane_normal);
+    // Which of the 4 × 4 pixels around (x0, y0) lie on the surfel's plane.
+    bool on[4][4];
+    int x_of[4];
+    bool all_on = true;
+    for (int i = 0; i < 4; ++i) {
+        int x = x0 - 1 + i;
+        if (cam.hasFullLongitude()) x = (x + cam.width) % cam.width;
+        x_of[i] = x;
+    }
+    for (int j = 0; j < 4; ++j) {
+        const int y = y0 - 1 + j;
+        for (int i = 0; i < 4; ++i) {
+            const int x = x_of[i];
+            bool agrees = false;
+            if (x >= 0 && y >= 0 && x < cam.width && y < cam.height) {
+                const float z = view.depth.at(x, y);
+                // The depth the surfel's plane predicts along this pixel's ray.
+                const double denom = cam.directionCamera({x + 0.5, y + 0.5}).dot(plane_normal);
+                const double predicted = std::abs(denom) < 1e-12 ? 0.0 : plane / denom;
+                agrees = z > 0 && predicted > 0 && sameSurface(z, float(predicted), edge_threshold);
+            }
+            on[j][i] = agrees;
+            all_on = all_on && agrees;
+        }
+    }
+    double wx[4] = {0, 1 - ax, ax, 0}, wy[4] = {0, 1 - ay, ay, 0};
+    if (all_on) {
+        catmullRom(ax, wx);
+        catmullRom(ay, wy);
+    }
+    double sum[3] = {0, 0, 0}, total = 0, clean = 0, bilinear_total = 0;
+    for (int j = 0; j < 4; ++j) {
+        for (int i = 0; i < 4; ++i) {
+            if (!on[j][i]) continue;
+            const int y = y0 - 1 + j;
+            const double w = wx[i] * wy[j];
+            const float* c = &view.color.pixels[view.color.index(x_of[i], y)];
+            for (int k = 0; k < 3; ++k) sum[k] += w * c[k];
+            total += w;
+            if ((i == 1 || i == 2) && (j == 1 || j == 2)) {
+                const double b = (i == 2 ? ax : 1 - ax) * (j == 2 ? ay : 1 - ay);
+                bilinear_total += b;
+                if (!edge_pixels[std::size_t(y) * cam.width + x_of[i]]) clean += b;
+            }
+        }
+    }
+    if (!(total > 0)) return false;
+    for (int k = 0; k < 3; ++k) rgb[k] = float(std::max(0.0, sum[k] / total));
+    confidence = bilinear_total > 0 ? float(clean / bilinear_total) : 0.0f;
+    return true;
+}
+
+}  // namespace
+
+struct RayRenderer::Impl {
+    const LightField& light_field;
+    RaySettings settings;
+    std::vector<Camera> cameras;
+    Vec3d origin;
+    std::vector<Vec3f> centres, axes;  // rebased to origin, for the per-ray window test
+    mutable SceneCache cache;
+    mutable std::atomic<std::size_t> rays{0}, camera_rays{0};
+
+    Impl(const LightField& lf, const RaySettings& s)
+        : light_field(lf),
+          settings(s),
+          cameras(lf.cameras()),
+          origin(rigCentre(cameras)),
+          cache(lf, origin, s.surfels,
+                s.max_memory_bytes ? s.max_memory_bytes : defaultMemoryBudget()) {
+        for (const Camera& c : cameras) {
+            centres.push_back((c.C - origin).cast<float>());
+            axes.push_back(c.axis().cast<float>());
+        }
+    }
+
+    // Everything one view's tiles share.
+    struct ViewContext {
+        const Camera& view;
+        std::vector<int> candidates;  // cameras the view can activate
+        std::vector<std::shared_ptr<const SurfelScene>> scenes;  // aligned with candidates
+        Vec3f origin_f;               // the view centre, rebased
+    };
+
+    ViewContext begin(const Camera& view) const {
+        ViewContext ctx{view, camerasWithinWindow(viewCone(view), cameras, settings.blend.window.radius), {},
+                        (view.C - origin).cast<float>()};
+        ctx.scenes = cache.acquire(ctx.candidates);
+        return ctx;
+    }
+
+    // Calls per_pixel(x, y, slots) for every pixel, in parallel over tiles; `slots` are the
+    // tile's candidate cameras as indices into the view's scene list.
+    template <typename PerPixel>
+    void forEachPixel(const ViewContext& ctx, PerPixel&& per_pixel) const {
+        const Camera& view = ctx.view;
+        const int ts = settings.tile_size;
+        const int tiles_x = (view.width + ts - 1) / ts, tiles_y = (view.height + ts - 1) / ts;
+        tbb::parallel_for(0, tiles_x * tiles_y, [&](int tile) {
+            const int x0 = (tile % tiles_x) * ts, y0 = (tile / tiles_x) * ts;
+            const int x1 = std::min(x0 + ts, view.width), y1 = std::min(y0 + ts, view.height);
+            std::vector<int> slots;
+            for (int c : camerasWithinWindow(pixelRegionCone(view, x0, y0, x1, y1), cameras,
+                                             settings.blend.window.radius, &ctx.candidates)) {
+                slots.push_back(int(std::find(ctx.candidates.begin(), ctx.candidates.end(), c) -
+                                    ctx.candidates.begin()));
+            }
+            for (int y = y0; y < y1; ++y) {
+                for (int x = x0; x < x1; ++x) per_pixel(x, y, slots);
+            }
+        });
+    }
+
+    // Traces the ray through a continuous pixel position: its active cameras (by the disk
+    // window, heaviest first) and their first hits within the z-band of the nearest. Later
+    // cameras only search up to that band, which Embree uses to cull.
+    void traceRay(const ViewContext& ctx, const std::vector<int>& slots, const Vec2d& px,
+                  Vec3d& d, std::vector<CameraHit>& hits) const {
+        thread_local std::vector<ActiveCamera> active;
+        d = ctx.view.rayDirection(px);
+        const Vec3f df = d.cast<float>();
+        active.clear();
+        for (int slot : slots) {
+            const int c = ctx.candidates[slot];
+            const float w = settings.blend.window.weight(ctx.origin_f, df, centres[c], axes[c]);
+            if (w > 0) active.push_back({w, slot});
+        }
+        std::sort(active.begin(), active.end(), [](const auto& a, const auto& b) {
+            return a.weight != b.weight ? a.weight > b.weight : a.slot < b.slot;
+        });
+        rays.fetch_add(1, std::memory_order_relaxed);
+        camera_rays.fetch_add(active.size(), std::memory_order_relaxed);
+
+        hits.clear();
+        const float band = 1.0f + settings.blend.zband;
+        float t_limit = std::numeric_limits<float>::infinity();
+        float t_min = t_limit;
+        for (const ActiveCamera& a : active) {
+            SurfelScene::Hit hit;
+            if (!ctx.scenes[a.slot]->intersect(ctx.origin_f, df, t_limit, hit)) continue;
+            hits.push_back({hit.t, a.weight, a.slot, hit.surfel});
+            if (hit.t < t_min) {
+                t_min = hit.t;
+                t_limit = std::nextafter(t_min * band, std::numeric_limits<float>::infinity());
+            }
+        }
+        hits.erase(std::remove_if(hits.begin(), hits.end(),
+                                  [&](const CameraHit& h) {
+                                      return !withinZBand(h.t, t_min, settings.blend.zband);
+                                  }),
+                   hits.end());
+    }
+
+    // Colour of camera `slot` at a hit: projected into its image and sampled on the surfel's
+    // surface; the surfel's own pixel when the neighbourhood disagrees.
+    // The colour weight of a hit relative to its disk weight: colours mixed across a depth
+    // edge yield to clean ones of other cameras, and cameras that sample the surface more
+    // coarsely than the view (dissertation §4.5, detail) yield to finer ones.
+    double colourFactor(const ViewContext& ctx, const CameraHit& hit, const Vec3d& d,
+                        double pixel_angle, float confidence) const {
+        const SurfelSet& surfels = ctx.scenes[hit.slot]->surfels();
+        const double cos_view =
+            std::max(kMinCosine, std::abs(double(surfels.normal(hit.surfel).dot(d.cast<float>()))));
+        const double view_footprint = 0.5 * hit.t * pixel_angle / cos_view;
+        const double ratio = std::min(1.0, view_footprint / surfels.radius(hit.surfel));
+        return (kEdgeColourWeight + (1 - kEdgeColourWeight) * confidence) *
+               std::pow(ratio, kResolutionPower);
+    }
+
+    // Returns the colour's confidence in [0, 1] (see sampleOnSurface).
+    float hitColour(const ViewContext& ctx, const CameraHit& hit, const Vec3d& point, float* rgb) const {
+        const int c = ctx.candidates[hit.slot];
+        const View& input = light_field.views[c];
+        const Camera& cam = cameras[c];
+        const SurfelSet& surfels = ctx.scenes[hit.slot]->surfels();
+        const Vec3d p = cam.toCamera(point);
+        const Vec3d plane_point = cam.toCamera(surfels.centre(hit.surfel).cast<double>() + origin);
+        const Vec3d plane_normal = cam.R_wc.transpose() * surfels.normal(hit.surfel).cast<double>();
+        const auto px = cam.projectCamera(p);
+        float confidence = 0;
+        if (px && sampleOnSurface(input, surfels.edge_pixels, *px, plane_point, plane_normal,
+                                  settings.surfels.edge_threshold, rgb,
+                                  confidence)) {
+            return confidence;
+        }
+        const std::uint32_t own_pixel = surfels.pixels[hit.surfel];
+        const float* own = &input.color.pixels[3 * std::size_t(own_pixel)];
+        std::copy(own, own + 3, rgb);
+        return surfels.edge_pixels[own_pixel] ? 0.0f : 1.0f;
+    }
+};
+
+RayRenderer::RayRenderer(const LightField& light_field, RaySettings settings)
+    : m_impl(std::make_unique<Impl>(light_field, settings)) {}
+
+RayRenderer::~RayRenderer() = default;
+
+Film RayRenderer::render(const Camera& view) const {
+    const Impl& impl = *m_impl;
+    const Impl::ViewContext ctx = impl.begin(view);
+    Film film(view.width, view.height);
+    const bool planar = view.projection == Projection::Perspective;
+    const Vec3d view_axis = view.axis();
+
+    // Blended colour, depth and weight of the ray through a continuous pixel position;
+    // false for a miss.
+    const auto shade = [&](const std::vector<int>& slots, const Vec2d& px, double pixel_angle,
+                           double* rgb_out, double* depth_out, double* weight_out) {
+        thread_local std::vector<CameraHit> hits;
+        Vec3d d;
+        impl.traceRay(ctx, slots, px, d, hits);
+        if (hits.empty()) return false;
+        double sum[3] = {0, 0, 0}, t_sum = 0, w_sum = 0, colour_sum = 0;
+        for (const CameraHit& h : hits) {
+            float rgb[3];
+            const float confidence = impl.hitColour(ctx, h, view.C + double(h.t) * d, rgb);
+            const double cw = double(h.weight) * impl.colourFactor(ctx, h, d, pixel_angle, confidence);
+            for (int k = 0; k < 3; ++k) sum[k] += cw * rgb[k];
+            colour_sum += cw;
+            t_sum += double(h.weight) * h.t;
+            w_sum += h.weight;
+        }
+        for (int k = 0; k < 3; ++k) rgb_out[k] = sum[k] / colour_sum;
+        *depth_out = (t_sum / w_sum) * (planar ? d.dot(view_axis) : 1.0);
+        *weight_out = w_sum;
+        return true;
+    };
+
+    // Pass 1: the ray through each pixel centre gives colour, depth and weight.
+    impl.forEachPixel(ctx, [&](int x, int y, const std::vector<int>& slots) {
+        const std::size_t p = std::size_t(y) * view.width + x;
+        double rgb[3], depth, weight;
+        if (!shade(slots, {x + 0.5, y + 0.5}, pixelAngle(view, x, y), rgb, &depth, &weight)) {
+            film.holes[p] = 1;
+            return;
+        }
+        for (int k = 0; k < 3; ++k) film.rgb.pixels[3 * p + k] = float(rgb[k]);
+        film.depth.pixels[p] = float(depth);
+        film.weight.pixels[p] = float(weight);
+    });
+
+    // Pass 2: where the view's own depth has an edge, colour is the mean of n × n stratified
+    // rays, so that the pixel mixes both surfaces by coverage as a camera's pixel does. Depth
+    // stays that of the centre ray, never a mix of two surfaces.
+    const int n = impl.settings.edge_samples_per_axis;
+    if (n <= 1) return film;
+    const Image centre_depth = film.depth;
+    const float threshold = impl.settings.surfels.edge_threshold;
+    impl.forEachPixel(ctx, [&](int x, int y, const std::vector<int>& slots) {
+        const float z = centre_depth.at(x, y);
+        if (z == 0) return;
+        bool on_edge = false;
+        for (int dy = -1; dy <= 1 && !on_edge; ++dy) {
+            for (int dx = -1; dx <= 1 && !on_edge; ++dx) {
+                const int nx = x + dx, ny = y + dy;
+                if (nx < 0 || ny < 0 || nx >= view.width || ny >= view.height) continue;
+                const float zn = centre_depth.at(nx, ny);
+                on_edge = zn == 0 || !sameSurface(z, zn, threshold);
+            }
+        }
+        if (!on_edge) return;
+        const double angle = pixelAngle(view, x, y);
+        double sum[3] = {0, 0, 0}, rgb[3], depth, weight;
+        int samples = 0;
+        for (int j = 0; j < n; ++j) {
+            for (int i = 0; i < n; ++i) {
+                if (!shade(slots, {x + (i + 0.5) / n, y + (j + 0.5) / n}, angle, rgb, &depth, &weight)) continue;
+                for (int k = 0; k < 3; ++k) sum[k] += rgb[k];
+                ++samples;
+            }
+        }
+        const std::size_t p = std::size_t(y) * view.width + x;
+        for (int k = 0; k < 3; ++k) film.rgb.pixels[3 * p + k] = float(sum[k] / samples);
+    });
+    return film;
+}
+
+std::size_t RayRenderer::traceOnly(const Camera& view) const {
+    const Impl& impl = *m_impl;
+    const Impl::ViewContext ctx = impl.begin(view);
+    std::atomic<std::size_t> hit_count{0};
+    impl.forEachPixel(ctx, [&](int x, int y, const std::vector<int>& slots) {
+        thread_local std::vector<CameraHit> hits;
+        Vec3d d;
+        impl.traceRay(ctx, slots, {x + 0.5, y + 0.5}, d, hits);
+        hit_count.fetch_add(hits.size(), std::memory_order_relaxed);
+    });
+    return hit_count.load();
+}
+
+void RayRenderer::prepare(const std::vector<Camera>& views) const {
+    std::vector<int> all;
+    for (const Camera& view : views) {
+        for (int c : camerasWithinWindow(viewCone(view), m_impl->cameras,
+                                         m_impl->settings.blend.window.radius)) {
+            if (std::find(all.begin(), all.end(), c) == all.end()) all.push_back(c);
+        }
+    }
+    std::sort(all.begin(), all.end());
+    // Beyond the budget, scenes are built view by view as render() needs them.
+    if (m_impl->cache.fits(all)) (void)m_impl->cache.acquire(all);
+}
+
+RayStats RayRenderer::stats() const {
+    const SceneCache::Stats cache = m_impl->cache.stats();
+    RayStats s;
+    s.rays = m_impl->rays.load();
+    s.camera_rays = m_impl->camera_rays.load();
+    s.scene_builds = cache.builds;
+    s.surfels = cache.surfels;
+    s.scene_bytes_peak = cache.bytes_peak;
+    s.build_seconds = cache.build_seconds;
+    return s;
+}
+
+}  // namespace odibr

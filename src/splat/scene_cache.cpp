@@ -1,0 +1,105 @@
+#include "scene_cache.h"
+
+#include <algorithm>
+#include <numeric>
+
+#include "odibr/error.h"
+
+namespace odibr {
+
+namespace {
+
+// Measured: ≈ 32 B of surfel buffers plus ≤ 30 B of BVH per surfel.
+constexpr std::size_t kBytesPerSurfelEstimate = 64;
+
+std::string mebibytes(std::size_t bytes) {
+    return std::to_string((bytes + (1u << 20) - 1) >> 20) + " MiB";
+}
+
+}  // namespace
+
+SceneCache::SceneCache(const LightField& light_field, const Vec3d& origin, SurfelSettings settings,
+                       std::size_t budget_bytes)
+    : m_light_field(light_field),
+      m_origin(origin),
+      m_settings(settings),
+      m_budget(budget_bytes),
+      m_scenes(light_field.views.size()),
+      m_valid_pixels(light_field.views.size()) {
+    for (std::size_t i = 0; i < light_field.views.size(); ++i) {
+        const View& v = light_field.views[i];
+        m_valid_pixels[i] = v.depth.pixelCount() - v.invalid_depth;
+    }
+}
+
+std::size_t SceneCache::estimateBytes(int camera) const {
+    return m_valid_pixels[camera] * kBytesPerSurfelEstimate + 4096;
+}
+
+std::size_t SceneCache::bytesNeeded(const std::vector<int>& cameras) const {
+    std::size_t total = 0;
+    for (int c : cameras) total += m_scenes[c] ? m_scenes[c]->bytes() : estimateBytes(c);
+    return total;
+}
+
+bool SceneCache::fits(const std::vector<int>& cameras) const {
+    const std::lock_guard<std::mutex> lock(m_mutex);
+    return bytesNeeded(cameras) <= m_budget;
+}
+
+void SceneCache::evictFor(std::size_t needed, const std::vector<int>& keep) {
+    // Oldest first, never a scene the current request needs.
+    for (auto it = m_recent.end(); it != m_recent.begin() && m_stats.bytes_resident + needed > m_budget;) {
+        --it;
+        const int camera = *it;
+        if (std::find(keep.begin(), keep.end(), camera) != keep.end()) continue;
+        m_stats.bytes_resident -= m_scenes[camera]->bytes();
+        m_scenes[camera].reset();
+        it = m_recent.erase(it);
+        ++m_stats.evictions;
+    }
+}
+
+std::vector<std::shared_ptr<const SurfelScene>> SceneCache::acquire(const std::vector<int>& cameras) {
+    const std::lock_guard<std::mutex> lock(m_mutex);
+    const std::size_t needed_total = bytesNeeded(cameras);
+    std::size_t missing = 0;
+    for (int c : cameras) missing += m_scenes[c] ? 0 : estimateBytes(c);
+    if (needed_total > m_budget) {
+        throw Error("", "--max-memory", mebibytes(m_budget),
+                    "a view needs the surfel scenes of " + std::to_string(cameras.size()) +
+                        " cameras, about " + mebibytes(needed_total) +
+                        "; raise --max-memory or use fewer --inputs");
+    }
+    evictFor(missing, cameras);
+
+    std::vector<std::shared_ptr<const SurfelScene>> out;
+    out.reserve(cameras.size());
+    for (int c : cameras) {
+        if (!m_scenes[c]) {
+            const auto start = std::chrono::steady_clock::now();
+            auto scene = std::make_shared<const SurfelScene>(
+                m_device, buildSurfels(m_light_field.views[c], m_origin, m_settings));
+            m_stats.build_seconds +=
+                std::chrono::duration<double>(std::chrono::steady_clock::now() - start).count();
+            ++m_stats.builds;
+            m_stats.surfels += scene->surfels().size();
+            m_stats.bytes_built += scene->bytes();
+            m_stats.bytes_resident += scene->bytes();
+            m_stats.bytes_peak = std::max(m_stats.bytes_peak, m_stats.bytes_resident);
+            m_scenes[c] = std::move(scene);
+        } else {
+            m_recent.remove(c);
+        }
+        m_recent.push_front(c);
+        out.push_back(m_scenes[c]);
+    }
+    return out;
+}
+
+SceneCache::Stats SceneCache::stats() const {
+    const std::lock_guard<std::mutex> lock(m_mutex);
+    return m_stats;
+}
+
+}  // namespace odibr

@@ -34,6 +34,12 @@ target_compile_options(odibr_lib PRIVATE ${ODIBR_WARNINGS})
 target_link_libraries(odibr_lib
   PUBLIC Eigen3::Eigen TBB::tbb
   PRIVATE embree PkgConfig::OIIO PkgConfig::OPENEXR nlohmann_json::nlohmann_json)
+# Optional: extension jobs share their views across MPI ranks when MPI is installed.
+find_package(MPI COMPONENTS CXX QUIET)
+if(MPI_CXX_FOUND)
+  target_compile_definitions(odibr_lib PRIVATE ODIBR_HAVE_MPI)
+  target_link_libraries(odibr_lib PRIVATE MPI::MPI_CXX)
+endif()
 
 file(GLOB ODIBR_CLI_SOURCES CONFIGURE_DEPENDS src/cli/*.cpp)
 add_executable(odibr ${ODIBR_CLI_SOURCES})
@@ -61,11 +67,31 @@ endif()
 
 if(ODIBR_BUILD_BENCH)
   find_package(benchmark REQUIRED)
+  # bench/render_bench.cpp is a program of its own (odibr_render_bench); bench_support.cpp is
+  # shared by both programs.
   file(GLOB ODIBR_BENCH_SOURCES CONFIGURE_DEPENDS bench/*.cpp)
+  list(FILTER ODIBR_BENCH_SOURCES EXCLUDE REGEX "/bench/(render_bench|bench_support)\\.cpp$")
   if(ODIBR_BENCH_SOURCES)
+    add_library(odibr_bench_support STATIC bench/bench_support.cpp)
+    target_compile_options(odibr_bench_support PRIVATE ${ODIBR_WARNINGS})
+    target_compile_definitions(odibr_bench_support PRIVATE ODIBR_SOURCE_DIR="${CMAKE_SOURCE_DIR}")
+    target_link_libraries(odibr_bench_support PUBLIC odibr_lib nlohmann_json::nlohmann_json)
+
     add_executable(odibr_bench ${ODIBR_BENCH_SOURCES})
     target_compile_options(odibr_bench PRIVATE ${ODIBR_WARNINGS})
     target_include_directories(odibr_bench PRIVATE src)
-    target_link_libraries(odibr_bench PRIVATE odibr_lib benchmark::benchmark)
+    target_link_libraries(odibr_bench PRIVATE odibr_bench_support benchmark::benchmark)
+
+    add_executable(odibr_render_bench bench/render_bench.cpp)
+    target_compile_options(odibr_render_bench PRIVATE ${ODIBR_WARNINGS})
+    target_link_libraries(odibr_render_bench PRIVATE odibr_bench_support CLI11::CLI11)
+    set_target_properties(odibr_bench odibr_render_bench PROPERTIES
+      RUNTIME_OUTPUT_DIRECTORY ${CMAKE_BINARY_DIR})
+    if(ODIBR_BUILD_TESTS)
+      # That the harness runs end to end on the sample; it asserts no time.
+      add_test(NAME render_bench_smoke
+        COMMAND odibr_render_bench table --lf ${CMAKE_SOURCE_DIR}/data/classroom_front
+                --settings ray,warp --repeats 1 --out ${CMAKE_BINARY_DIR}/bench-smoke)
+    endif()
   endif()
 endif()

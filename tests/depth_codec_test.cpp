@@ -23,7 +23,9 @@ namespace {
 namespace fs = std::filesystem;
 using Q = DepthQuantization;
 
-double maxLevel(int bits) { return double((std::uint64_t(1) << bits) - 1); }
+double maxLevel(int bits) {
+    return double((std::uint64_t(1) << bits) - 1);
+}
 
 TEST(DepthCodec, EveryLevelRoundTrips) {
     for (const Q q : {Q::Inverse, Q::Linear}) {
@@ -74,9 +76,9 @@ TEST(DepthCodec, ValidDepth) {
     EXPECT_TRUE(isValidDepth(1.0f));
     EXPECT_TRUE(isValidDepth(kMinValidDepth));
     EXPECT_TRUE(isValidDepth(kMaxValidDepth));
-    for (const float z : {0.0f, -1.0f, 1e9f, std::numeric_limits<float>::quiet_NaN(),
-                          std::numeric_limits<float>::infinity(),
-                          -std::numeric_limits<float>::infinity()}) {
+    for (const float z :
+         {0.0f, -1.0f, 1e9f, std::numeric_limits<float>::quiet_NaN(),
+          std::numeric_limits<float>::infinity(), -std::numeric_limits<float>::infinity()}) {
         EXPECT_FALSE(isValidDepth(z)) << z;
     }
 }
@@ -159,7 +161,7 @@ TEST(DepthCodec, SharedPngDepthMatchesExr) {
     ODIBR_REQUIRE_SHARED(dir, "classroom_ico42_256");
     const CameraList list = readCameraList(dir / "cameras.json");
     std::size_t checked = 0;
-    double worst_steps = 0;
+    double worst_steps = 0, tolerance = 0.5;
     for (std::size_t i = 0; i < list.cameras.size(); i += 5) {
         CameraEntry png = list.cameras[i];
         CameraEntry exr = png;
@@ -171,6 +173,8 @@ TEST(DepthCodec, SharedPngDepthMatchesExr) {
         EXPECT_EQ(invalid_png, invalid_exr) << png.camera.name;
         const double near = png.camera.depth_near, far = png.camera.depth_far;
         const double step = (1 / near - 1 / far) / maxLevel(png.bit_depth_depth);
+        // Half a step, plus the float32 rounding of both decoded depths (worst at near).
+        tolerance = std::max(tolerance, 0.5 + 2 * std::ldexp(1.0, -24) * (1 / near) / step);
         for (std::size_t p = 0; p < z.pixels.size(); ++p) {
             if (z.pixels[p] == 0) continue;
             // Depths beyond the declared range are stored as its end.
@@ -181,8 +185,7 @@ TEST(DepthCodec, SharedPngDepthMatchesExr) {
         }
     }
     EXPECT_GT(checked, 9u * 256 * 256 / 2);
-    // Half a step, plus the float32 rounding of both decoded depths.
-    EXPECT_LE(worst_steps, 0.5 + 1e-3);
+    EXPECT_LE(worst_steps, tolerance);
     RecordProperty("worst_error_in_steps", std::to_string(worst_steps));
 }
 

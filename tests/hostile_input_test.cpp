@@ -5,14 +5,19 @@
 
 #include <gtest/gtest.h>
 
+#include <algorithm>
+#include <atomic>
 #include <cstdint>
 #include <filesystem>
 #include <functional>
-#include <future>
 #include <map>
+#include <memory>
 #include <nlohmann/json.hpp>
 #include <optional>
+#include <set>
 #include <string>
+#include <thread>
+#include <utility>
 #include <vector>
 
 #include "odibr/image.h"
@@ -48,7 +53,9 @@ void writeImage(const fs::path& file, int width, int height, int channels, float
     writeImageFile(file, Image(width, height, channels, value), type);
 }
 
-std::string bytesOf(const fs::path& file) { return test::readText(file); }
+std::string bytesOf(const fs::path& file) {
+    return test::readText(file);
+}
 
 void truncateTo(const fs::path& file, double fraction) {
     const std::string bytes = bytesOf(file);
@@ -75,8 +82,8 @@ std::string pngChunk(const std::string& type, const std::string& data) {
 // A PNG that is only a (valid) header declaring width × height RGB pixels: decoding it would
 // need the memory, reading its header must not.
 void writePngHeaderOnly(const fs::path& file, std::uint32_t width, std::uint32_t height) {
-    const std::string ihdr = bigEndian(width) + bigEndian(height) + "\x08\x02" +
-                             std::string(3, '\0');  // 8-bit RGB
+    const std::string ihdr =
+        bigEndian(width) + bigEndian(height) + "\x08\x02" + std::string(3, '\0');  // 8-bit RGB
     writeText(file, std::string("\x89PNG\r\n\x1a\n", 8) + pngChunk("IHDR", ihdr) +
                         pngChunk("IDAT", "") + pngChunk("IEND", ""));
 }
@@ -181,79 +188,146 @@ std::vector<HostileCase> catalogue() {
     const auto noOp = [](Fixture&) {};
     return {
         // The camera JSON.
-        {"MalformedJson", T::LightField, lfText(R"({"cameras": [{"Name": "a",}]})"),
+        {"MalformedJson",
+         T::LightField,
+         lfText(R"({"cameras": [{"Name": "a",}]})"),
          {"cameras.json", "cameras[0].Name", "malformed JSON", "line 1, column 27"}},
-        {"EmptyCameraFile", T::LightField, lfText(""),
+        {"EmptyCameraFile",
+         T::LightField,
+         lfText(""),
          {"cameras.json", "malformed JSON", "unexpected end of input"}},
-        {"CamerasNotArray", T::LightField, lfText(R"({"cameras": {"a": 1}})"),
+        {"CamerasNotArray",
+         T::LightField,
+         lfText(R"({"cameras": {"a": 1}})"),
          {"cameras.json", "cameras = {\"a\":1}", "expected an array"}},
-        {"EmptyCameraList", T::LightField, lfText(R"({"cameras": []})"),
+        {"EmptyCameraList",
+         T::LightField,
+         lfText(R"({"cameras": []})"),
          {"cameras.json", "cameras = []", "no cameras"}},
-        {"DeepNesting", T::LightField,
+        {"DeepNesting",
+         T::LightField,
          lfText(R"({"cameras": )" + std::string(100000, '[') + std::string(100000, ']') + "}"),
          {"cameras.json", "cameras[0][0]", "nested deeper than 64 levels"}},
-        {"DuplicateKey", T::LightField, edit(R"("Name":"a")", R"("Name":"a","Name":"b")"),
+        {"DuplicateKey",
+         T::LightField,
+         edit(R"("Name":"a")", R"("Name":"a","Name":"b")"),
          {"cameras.json", "cameras[0].Name", "duplicate key"}},
-        {"MissingName", T::LightField, drop("Name"),
+        {"MissingName",
+         T::LightField,
+         drop("Name"),
          {"cameras.json", "cameras[0] Name", "missing key"}},
-        {"MissingPosition", T::LightField, drop("Position"),
+        {"MissingPosition",
+         T::LightField,
+         drop("Position"),
          {"cameras.json", "camera 'a' Position", "missing key"}},
-        {"MissingRotation", T::LightField, drop("Rotation"),
+        {"MissingRotation",
+         T::LightField,
+         drop("Rotation"),
          {"cameras.json", "camera 'a' Rotation", "missing key"}},
-        {"MissingDepthRange", T::LightField, drop("Depth_range"),
+        {"MissingDepthRange",
+         T::LightField,
+         drop("Depth_range"),
          {"cameras.json", "camera 'a' Depth_range", "missing key"}},
-        {"MissingResolution", T::LightField, drop("Resolution"),
+        {"MissingResolution",
+         T::LightField,
+         drop("Resolution"),
          {"cameras.json", "camera 'a' Resolution", "missing key"}},
-        {"MissingProjection", T::LightField, drop("Projection"),
+        {"MissingProjection",
+         T::LightField,
+         drop("Projection"),
          {"cameras.json", "camera 'a' Projection", "missing key"}},
-        {"MissingFocal", T::LightField, drop("Focal"),
+        {"MissingFocal",
+         T::LightField,
+         drop("Focal"),
          {"cameras.json", "camera 'a' Focal", "missing key"}},
-        {"MissingPrinciplePoint", T::LightField, drop("Principle_point"),
+        {"MissingPrinciplePoint",
+         T::LightField,
+         drop("Principle_point"),
          {"cameras.json", "camera 'a' Principle_point", "missing key"}},
-        {"PositionNotArray", T::LightField, set(0, "Position", "0,0,0"),
+        {"PositionNotArray",
+         T::LightField,
+         set(0, "Position", "0,0,0"),
          {"cameras.json", "camera 'a' Position = \"0,0,0\"", "expected an array of 3 numbers"}},
-        {"PositionHugeNumber", T::LightField,
+        {"PositionHugeNumber",
+         T::LightField,
          edit(R"("Position":[0.0,0.0)", R"("Position":[0.0,1e999)"),
          {"cameras.json", "cameras[0].Position[1] = 1e999", "number out of range"}},
-        {"PositionNanString", T::LightField, set(0, "Position", {0, "NaN", 0}),
+        {"PositionNanString",
+         T::LightField,
+         set(0, "Position", {0, "NaN", 0}),
          {"cameras.json", "camera 'a' Position = [0,\"NaN\",0]", "expected a number"}},
-        {"NearAboveFar", T::LightField, set(0, "Depth_range", {10, 0.5}),
+        {"NearAboveFar",
+         T::LightField,
+         set(0, "Depth_range", {10, 0.5}),
          {"cameras.json", "camera 'a' Depth_range = [10,0.5]", "expected 0 < near < far"}},
-        {"NearZero", T::LightField, set(1, "Depth_range", {0, 10}),
+        {"NearZero",
+         T::LightField,
+         set(1, "Depth_range", {0, 10}),
          {"cameras.json", "camera 'b' Depth_range = [0,10]", "expected 0 < near < far"}},
-        {"UnknownProjection", T::LightField, set(0, "Projection", "Fisheye"),
+        {"UnknownProjection",
+         T::LightField,
+         set(0, "Projection", "Fisheye"),
          {"cameras.json", "camera 'a' Projection = \"Fisheye\"", "expected Perspective or"}},
-        {"DuplicateCameraName", T::LightField, set(1, "Name", "a"),
+        {"DuplicateCameraName",
+         T::LightField,
+         set(1, "Name", "a"),
          {"cameras.json", "cameras[1] Name = \"a\"", "duplicate camera name"}},
-        {"FocalZero", T::LightField, set(0, "Focal", {8, 0}),
+        {"FocalZero",
+         T::LightField,
+         set(0, "Focal", {8, 0}),
          {"cameras.json", "camera 'a' Focal = [8,0]", "expected positive focal lengths"}},
-        {"ResolutionNotInteger", T::LightField, set(0, "Resolution", {8.5, 8}),
+        {"ResolutionNotInteger",
+         T::LightField,
+         set(0, "Resolution", {8.5, 8}),
          {"cameras.json", "camera 'a' Resolution = [8.5,8]", "expected two integers"}},
-        {"ResolutionGigantic", T::LightField, set(0, "Resolution", {65536, 65536}),
+        {"ResolutionGigantic",
+         T::LightField,
+         set(0, "Resolution", {65536, 65536}),
          {"cameras.json", "camera 'a' Resolution = [65536,65536]", "more than 268435456 pixels"}},
-        {"BitDepthColorZero", T::LightField, set(0, "BitDepthColor", 0),
+        {"BitDepthColorZero",
+         T::LightField,
+         set(0, "BitDepthColor", 0),
          {"cameras.json", "camera 'a' BitDepthColor = 0", "out of range [1, 16]"}},
-        {"BitDepthDepth17", T::LightField, set(0, "BitDepthDepth", 17),
+        {"BitDepthDepth17",
+         T::LightField,
+         set(0, "BitDepthDepth", 17),
          {"cameras.json", "camera 'a' BitDepthDepth = 17", "out of range [1, 16]"}},
-        {"BitDepthDepthNegative", T::LightField, set(1, "BitDepthDepth", -16),
+        {"BitDepthDepthNegative",
+         T::LightField,
+         set(1, "BitDepthDepth", -16),
          {"cameras.json", "camera 'b' BitDepthDepth = -16", "out of range [1, 16]"}},
-        {"NameColorParent", T::LightField, set(0, "NameColor", "../a_color.png"),
-         {"cameras.json", "camera 'a' NameColor = \"../a_color.png\"", "leaves the dataset folder"}},
-        {"NameDepthAbsolute", T::LightField, set(0, "NameDepth", "/etc/passwd"),
+        {"NameColorParent",
+         T::LightField,
+         set(0, "NameColor", "../a_color.png"),
+         {"cameras.json", "camera 'a' NameColor = \"../a_color.png\"",
+          "leaves the dataset folder"}},
+        {"NameDepthAbsolute",
+         T::LightField,
+         set(0, "NameDepth", "/etc/passwd"),
          {"cameras.json", "camera 'a' NameDepth = \"/etc/passwd\"", "expected a relative file"}},
         // Colour and depth files.
-        {"ColorFileMissing", T::LightField, [](Fixture& f) { fs::remove(f.color(0)); },
+        {"ColorFileMissing",
+         T::LightField,
+         [](Fixture& f) { fs::remove(f.color(0)); },
          {"a_color.png", "camera 'a' colour", "file not found"}},
-        {"DepthFileMissing", T::LightField, [](Fixture& f) { fs::remove(f.depth(1)); },
+        {"DepthFileMissing",
+         T::LightField,
+         [](Fixture& f) { fs::remove(f.depth(1)); },
          {"b_depth16.png", "camera 'b' depth", "file not found"}},
-        {"ColorZeroBytes", T::LightField, [](Fixture& f) { writeText(f.color(0), ""); },
+        {"ColorZeroBytes",
+         T::LightField,
+         [](Fixture& f) { writeText(f.color(0), ""); },
          {"a_color.png", "camera 'a' colour", "empty file"}},
-        {"ColorTextNamedPng", T::LightField,
+        {"ColorTextNamedPng",
+         T::LightField,
          [](Fixture& f) { writeText(f.color(0), "not an image\n"); },
          {"a_color.png", "camera 'a' colour", "cannot read image"}},
-        {"DepthTruncatedPng", T::LightField, [](Fixture& f) { truncateTo(f.depth(0), 0.6); },
+        {"DepthTruncatedPng",
+         T::LightField,
+         [](Fixture& f) { truncateTo(f.depth(0), 0.6); },
          {"a_depth16.png", "camera 'a' depth", "truncated PNG"}},
-        {"ColorCorruptPng", T::LightField,
+        {"ColorCorruptPng",
+         T::LightField,
          [](Fixture& f) {
              std::string bytes = bytesOf(f.color(0));
              const std::size_t idat = bytes.find("IDAT");
@@ -261,76 +335,103 @@ std::vector<HostileCase> catalogue() {
              writeText(f.color(0), bytes);
          },
          {"a_color.png", "camera 'a' colour", "corrupt PNG (CRC mismatch in chunk IDAT)"}},
-        {"DepthTruncatedExr", T::LightField,
+        {"DepthTruncatedExr",
+         T::LightField,
          [](Fixture& f) {
              f.cam(0)["NameDepth"] = "a_depth.exr";
              writeImage(f.depth(0), kSize, kSize, 1, 2.0f, SampleType::Float);
              truncateTo(f.depth(0), 0.7);
          },
          {"a_depth.exr", "camera 'a' depth", "cannot read image", "end of file"}},
-        {"ColorSizeMismatch", T::LightField,
-         [](Fixture& f) {
-             writeImage(f.color(0), 2 * kSize, kSize, 3, 0.5f, SampleType::Uint8);
-         },
+        {"ColorSizeMismatch",
+         T::LightField,
+         [](Fixture& f) { writeImage(f.color(0), 2 * kSize, kSize, 3, 0.5f, SampleType::Uint8); },
          {"a_color.png", "camera 'a' colour size = 16x8", "declares Resolution 8x8"}},
-        {"ColorGiganticHeader", T::LightField,
+        {"ColorGiganticHeader",
+         T::LightField,
          [](Fixture& f) { writePngHeaderOnly(f.color(0), 16000, 16000); },
          {"a_color.png", "camera 'a' colour size = 16000x16000", "declares Resolution 8x8"}},
-        {"DepthFiveChannels", T::LightField,
+        {"DepthFiveChannels",
+         T::LightField,
          [](Fixture& f) {
              f.cam(0)["NameDepth"] = "a_depth.exr";
              writeImage(f.depth(0), kSize, kSize, 5, 2.0f, SampleType::Float);
          },
          {"a_depth.exr", "camera 'a' depth channels = 5", "expected 1 (grey)"}},
-        {"DepthRgbNotGrey", T::LightField,
+        {"DepthRgbNotGrey",
+         T::LightField,
          [](Fixture& f) {
              Image rgb(kSize, kSize, 3, 0.5f);
              rgb.at(3, 2, 1) = 0.25f;
              writeImageFile(f.depth(0), rgb, SampleType::Uint16);
          },
          {"a_depth16.png", "camera 'a' depth channels = 3", "pixel 3,2 is not grey"}},
-        {"DepthGreyAlphaNotOpaque", T::LightField,
+        {"DepthGreyAlphaNotOpaque",
+         T::LightField,
          [](Fixture& f) {
              Image grey_alpha(kSize, kSize, 2, 1.0f);
              grey_alpha.at(0, 5, 1) = 0.0f;
              writeImageFile(f.depth(1), grey_alpha, SampleType::Uint16);
          },
          {"b_depth16.png", "camera 'b' depth channels = 2", "pixel 0,5 is not opaque"}},
-        {"Color16BitDeclared8", T::LightField,
+        {"Color16BitDeclared8",
+         T::LightField,
          [](Fixture& f) { writeImage(f.color(0), kSize, kSize, 3, 0.5f, SampleType::Uint16); },
          {"a_color.png", "camera 'a' BitDepthColor = 8", "sample value 32768"}},
-        {"DepthAboveDeclaredBits", T::LightField, set(0, "BitDepthDepth", 10),
+        {"DepthAboveDeclaredBits",
+         T::LightField,
+         set(0, "BitDepthDepth", 10),
          {"a_depth16.png", "camera 'a' BitDepthDepth = 10", "sample value 32768"}},
         // The views file and the render options.
-        {"ViewNameEscapesOut", T::Render,
+        {"ViewNameEscapesOut",
+         T::Render,
          [](Fixture& f) { f.views["cameras"][0]["Name"] = "../escaped"; },
          {"views.json", "cameras[0] Name = \"../escaped\"", "without '/'"}},
-        {"RadiusNotNumber", T::Render, noOp, {"--radius = wide", "expected auto or a positive"},
+        {"RadiusNotNumber",
+         T::Render,
+         noOp,
+         {"--radius = wide", "expected auto or a positive"},
          "--radius wide"},
-        {"FalloffUnknown", T::Render, noOp, {"--falloff = box", "expected gaussian or linear"},
+        {"FalloffUnknown",
+         T::Render,
+         noOp,
+         {"--falloff = box", "expected gaussian or linear"},
          "--falloff box"},
-        {"RoundingUnknown", T::Render, noOp, {"--rounding = bilinear", "expected nearest"},
+        {"RoundingUnknown",
+         T::Render,
+         noOp,
+         {"--rounding = bilinear", "expected nearest"},
          "--rounding bilinear"},
-        {"OnlyUnknownView", T::Render, noOp, {"views.json", "--only = nosuch", "no view"},
+        {"OnlyUnknownView",
+         T::Render,
+         noOp,
+         {"views.json", "--only = nosuch", "no view"},
          "--only view,nosuch"},
-        {"InputsUnknownCamera", T::Render, noOp, {"cameras.json", "camera = c", "no camera"},
+        {"InputsUnknownCamera",
+         T::Render,
+         noOp,
+         {"cameras.json", "camera = c", "no camera"},
          "--inputs a,c"},
         {"ZbandNotNumber", T::Render, noOp, {"--zband", "wide"}, "--zband wide"},
         {"ThreadsNegative", T::Render, noOp, {"--threads = -2", "expected 0"}, "--threads -2"},
-        {"OutIsFile", T::Render, [](Fixture& f) { writeText(f.out, "keep me\n"); },
+        {"OutIsFile",
+         T::Render,
+         [](Fixture& f) { writeText(f.out, "keep me\n"); },
          {"--out", "/out", "exists and is not a folder"}},
         // Evaluation.
-        {"EvalGroundTruthViewMissing", T::Eval,
+        {"EvalGroundTruthViewMissing",
+         T::Eval,
          [](Fixture& f) { f.truth["cameras"][0]["Name"] = "other"; },
          {"gt/cameras.json", "camera = view", "no ground truth"}},
-        {"EvalResolutionMismatch", T::Eval,
+        {"EvalResolutionMismatch",
+         T::Eval,
          [](Fixture& f) {
              f.truth["cameras"][0]["Resolution"] = {2 * kSize, 2 * kSize};
-             writeImage(f.gt / "view_color.png", 2 * kSize, 2 * kSize, 3, 0.5f,
-                        SampleType::Uint8);
+             writeImage(f.gt / "view_color.png", 2 * kSize, 2 * kSize, 3, 0.5f, SampleType::Uint8);
          },
          {"pred/cameras.json", "camera 'view' Resolution = 8x8", "ground truth has 16x16"}},
-        {"EvalImageSizeMismatch", T::Eval,
+        {"EvalImageSizeMismatch",
+         T::Eval,
          [](Fixture& f) {
              writeImage(f.gt / "view_color.png", kSize, 2 * kSize, 3, 0.5f, SampleType::Uint8);
          },
@@ -338,46 +439,98 @@ std::vector<HostileCase> catalogue() {
     };
 }
 
-void PrintTo(const HostileCase& c, std::ostream* os) { *os << c.name; }
+void PrintTo(const HostileCase& c, std::ostream* os) {
+    *os << c.name;
+}
+
+std::vector<std::string> commandsOf(const HostileCase& c, const Fixture& f) {
+    switch (c.through) {
+        case Through::LightField:
+            return {f.info(), f.render()};
+        case Through::Render:
+            return {f.render(c.options)};
+        case Through::Eval:
+            return {f.eval()};
+    }
+    return {};
+}
+
+// One case after its commands ran: the fixture, what each command printed, and the scratch tree
+// before and after.
+struct Outcome {
+    std::unique_ptr<Fixture> fixture;
+    std::vector<std::string> commands;
+    std::vector<test::CliResult> results;
+    std::map<std::string, std::uintmax_t> before, after;
+};
+
+// An odibr process costs a fraction of a second before main() (loading OpenImageIO's shared
+// libraries), so the commands of every case the test filter selects run once, side by side on
+// all cores, before the first case is checked.
+const Outcome& outcomeOf(const std::string& name) {
+    static const std::map<std::string, Outcome> outcomes = [] {
+        std::set<std::string> selected;
+        const ::testing::UnitTest& unit = *::testing::UnitTest::GetInstance();
+        for (int i = 0; i < unit.total_test_suite_count(); ++i) {
+            const ::testing::TestSuite& suite = *unit.GetTestSuite(i);
+            if (std::string(suite.name()) != "Catalogue/HostileInput") continue;
+            for (int j = 0; j < suite.total_test_count(); ++j) {
+                const ::testing::TestInfo& info = *suite.GetTestInfo(j);
+                const std::string test = info.name();  // FailsCleanly/<case>
+                if (info.should_run()) selected.insert(test.substr(test.find('/') + 1));
+            }
+        }
+        std::map<std::string, Outcome> out;
+        std::vector<std::pair<Outcome*, std::size_t>> jobs;  // (case, command)
+        for (const HostileCase& c : catalogue()) {
+            if (!selected.count(c.name)) continue;
+            Outcome& o = out[c.name];
+            o.fixture = std::make_unique<Fixture>();
+            c.make(*o.fixture);
+            o.fixture->writeJson();
+            o.commands = commandsOf(c, *o.fixture);
+            o.results.resize(o.commands.size());
+            o.before = treeOf(o.fixture->scratch.path());
+            for (std::size_t k = 0; k < o.commands.size(); ++k) jobs.emplace_back(&o, k);
+        }
+        std::atomic<std::size_t> next{0};
+        std::vector<std::thread> workers(std::max(2u, std::thread::hardware_concurrency()));
+        for (auto& worker : workers) {
+            worker = std::thread([&] {
+                for (std::size_t j = next++; j < jobs.size(); j = next++) {
+                    Outcome& o = *jobs[j].first;
+                    o.results[jobs[j].second] = runOdibr(o.commands[jobs[j].second]);
+                }
+            });
+        }
+        for (auto& worker : workers) worker.join();
+        for (auto& [case_name, o] : out) o.after = treeOf(o.fixture->scratch.path());
+        return out;
+    }();
+    return outcomes.at(name);
+}
 
 class HostileInput : public ::testing::TestWithParam<HostileCase> {};
 
-// The one line on stderr; fails the test unless there is exactly one.
-std::string errorLine(const test::CliResult& result, const std::string& command) {
-    const std::string& err = result.err;
-    EXPECT_EQ(result.exit_code, 2) << command << "\nstderr: " << err;
-    EXPECT_FALSE(err.empty()) << command;
-    EXPECT_EQ(err.find('\n'), err.size() - 1) << command << ": not one line:\n" << err;
-    EXPECT_EQ(err.rfind("odibr: error: ", 0), 0u) << command << ": " << err;
-    return err.substr(0, err.find('\n'));
-}
-
 TEST_P(HostileInput, FailsCleanly) {
     const HostileCase& c = GetParam();
-    Fixture f;
-    c.make(f);
-    f.writeJson();
-    std::vector<std::string> commands;
-    if (c.through == Through::LightField) commands = {f.info(), f.render()};
-    if (c.through == Through::Render) commands = {f.render(c.options)};
-    if (c.through == Through::Eval) commands = {f.eval()};
-
-    // The commands of one case read the same files and write nothing: they run side by side.
-    const auto before = treeOf(f.scratch.path());
-    std::vector<std::future<test::CliResult>> runs;
-    for (const std::string& command : commands) {
-        runs.push_back(std::async(std::launch::async, runOdibr, command));
-    }
-    for (std::size_t i = 0; i < commands.size(); ++i) {
-        const std::string& command = commands[i];
-        const std::string line = errorLine(runs[i].get(), command);
+    const Outcome& o = outcomeOf(c.name);
+    for (std::size_t i = 0; i < o.commands.size(); ++i) {
+        const std::string& command = o.commands[i];
+        const test::CliResult& result = o.results[i];
+        EXPECT_EQ(result.exit_code, 2) << command << "\nstderr: " << result.err;
+        ASSERT_FALSE(result.err.empty()) << command;
+        EXPECT_EQ(result.err.find('\n'), result.err.size() - 1) << command << ": not one line:\n"
+                                                                << result.err;
+        EXPECT_EQ(result.err.rfind("odibr: error: ", 0), 0u) << command << ": " << result.err;
+        const std::string line = result.err.substr(0, result.err.find('\n'));
         RecordProperty(command.substr(0, command.find(' ')), line);
         for (const std::string& part : c.expect) {
-            EXPECT_NE(line.find(part), std::string::npos) << "missing '" << part << "' in\n" << line;
+            EXPECT_NE(line.find(part), std::string::npos) << "missing '" << part << "' in\n"
+                                                          << line;
         }
     }
-    EXPECT_EQ(treeOf(f.scratch.path()), before) << "files were left behind or changed";
-    EXPECT_FALSE(fs::exists(f.eval_json));
+    EXPECT_EQ(o.after, o.before) << "files were left behind or changed";
 }
 
 INSTANTIATE_TEST_SUITE_P(Catalogue, HostileInput, ::testing::ValuesIn(catalogue()),

@@ -79,6 +79,8 @@ struct Camera {
     [[nodiscard]] Vec3d rayDirection(const Vec2d& px) const {
         return (R_wc * directionCamera(px)).normalized();
     }
+    // Solid angle a pixel at this position covers (steradians; lens distortion ignored).
+    [[nodiscard]] double pixelSolidAngle(const Vec2d& px) const;
     // Whether a world-space direction falls inside the image (the camera sees that way).
     [[nodiscard]] bool seesDirection(const Vec3d& world_dir) const;
 };

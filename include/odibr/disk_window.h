@@ -55,9 +55,13 @@ struct DiskWindow {
     }
 };
 
-// The "auto" radius (DESIGN.md): base = 0.75 (gaussian) or 0.625 (linear) × the rig's median
-// neighbour spacing, raised where needed so that every sampled ray of the requested views
-// crosses the disk of at least one camera that sees in that direction.
+// The "auto" radius: base = 4.5 (gaussian) or 3.2 (linear) × the rig's median neighbour
+// spacing, raised where needed so that every sampled ray of the requested views crosses the
+// disk of at least one camera that sees in that direction. The factors blend ≈ 10 cameras per
+// ray: on path-traced input, averaging the cameras' independent noise outweighs the angular
+// error of the farther ones (measured by bench/; the dissertation's 0.75× and 0.625×, best on
+// its data, lose ≈ 4 dB on the classroom rig). Pass a radius for view-dependent scenes that
+// need the nearest cameras only.
 struct RadiusChoice {
     double radius = 0;          // the radius to use
     double base = 0;            // factor × spacing

@@ -75,6 +75,19 @@ std::optional<Camera::Projected> Camera::project(const Vec3d& world) const {
     return Projected{*px, depthOf(p)};
 }
 
+double Camera::pixelSolidAngle(const Vec2d& px) const {
+    if (projection == Projection::Perspective) {
+        // dΩ = cos³θ dA / f² on the image plane at unit distance.
+        const double x = (px.x() - cx) / fx, y = (px.y() - cy) / fy;
+        const double cos_theta = 1.0 / std::sqrt(1 + x * x + y * y);
+        return cos_theta * cos_theta * cos_theta / (fx * fy);
+    }
+    const double d_phi = radians(hor_max_deg - hor_min_deg) / width;
+    const double d_theta = radians(ver_max_deg - ver_min_deg) / height;
+    const double latitude = radians(ver_max_deg - px.y() / height * (ver_max_deg - ver_min_deg));
+    return std::cos(latitude) * d_phi * d_theta;
+}
+
 bool Camera::seesDirection(const Vec3d& world_dir) const {
     const auto px = projectCamera(R_wc.transpose() * world_dir);
     return px && contains(*px);

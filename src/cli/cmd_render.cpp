@@ -74,7 +74,8 @@ std::vector<CameraEntry> selectViews(const std::string& file, CameraList list,
 
 int runRender(const RenderArgs& args) {
     if (args.threads < 0) {
-        throw Error("", "--threads", std::to_string(args.threads), "expected 0 (all cores) or more");
+        throw Error("", "--threads", std::to_string(args.threads),
+                    "expected 0 (all cores) or more");
     }
     std::unique_ptr<tbb::global_control> threads;
     if (args.threads > 0) {

@@ -15,5 +15,7 @@ struct Subcommand {
 Subcommand addInfo(CLI::App& app);
 Subcommand addRender(CLI::App& app);
 Subcommand addEval(CLI::App& app);
+Subcommand addRig(CLI::App& app);
+Subcommand addSynth(CLI::App& app);
 
 }  // namespace odibr::cli

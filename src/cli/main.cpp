@@ -2,20 +2,43 @@
 // Exit codes: 0 success, 2 bad input (odibr::Error, bad options), 1 internal failure.
 
 #include <iostream>
+#include <string>
 #include <vector>
 
 #include "commands.h"
 #include "odibr/error.h"
 
+namespace {
+
+// Every error is one line on stderr, whatever the file names and values in it hold.
+std::string oneLine(const std::string& message) {
+    std::string line;
+    for (const char c : message) {
+        if (c == '\n') {
+            line += "\\n";
+        } else if ((unsigned char)(c) < 0x20 || c == 0x7f) {
+            line += '?';
+        } else {
+            line += c;
+        }
+    }
+    return line;
+}
+
+}  // namespace
+
 int main(int argc, char** argv) {
     CLI::App app{"odibr: offline depth-image-based rendering of light fields"};
     app.require_subcommand(1);
     const std::vector<odibr::cli::Subcommand> subcommands = {
-        odibr::cli::addInfo(app), odibr::cli::addRender(app), odibr::cli::addEval(app)};
+        odibr::cli::addInfo(app), odibr::cli::addRender(app), odibr::cli::addEval(app),
+        odibr::cli::addRig(app), odibr::cli::addSynth(app)};
     try {
         app.parse(argc, argv);
     } catch (const CLI::ParseError& e) {
-        return app.exit(e) == 0 ? 0 : 2;
+        if (e.get_exit_code() == 0) return app.exit(e);  // --help
+        std::cerr << "odibr: error: " << oneLine(e.what()) << "\n";
+        return 2;
     }
     try {
         for (const auto& sub : subcommands) {
@@ -23,10 +46,10 @@ int main(int argc, char** argv) {
         }
         return 2;
     } catch (const odibr::Error& e) {
-        std::cerr << "odibr: error: " << e.what() << "\n";
+        std::cerr << "odibr: error: " << oneLine(e.what()) << "\n";
         return 2;
     } catch (const std::exception& e) {
-        std::cerr << "odibr: internal error: " << e.what() << "\n";
+        std::cerr << "odibr: internal error: " << oneLine(e.what()) << "\n";
         return 1;
     }
 }

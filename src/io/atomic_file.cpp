@@ -13,8 +13,8 @@ namespace fs = std::filesystem;
 
 void writeAtomically(const fs::path& target,
                      const std::function<void(const fs::path& temporary)>& write) {
-    const fs::path temporary = target.parent_path() /
-                               ("." + target.stem().string() + ".tmp-" +
+    const fs::path temporary =
+        target.parent_path() / ("." + target.stem().string() + ".tmp-" +
                                 std::to_string(::getpid()) + target.extension().string());
     try {
         write(temporary);

@@ -3,9 +3,9 @@
 #include <algorithm>
 #include <cmath>
 #include <fstream>
+#include <iterator>
 #include <nlohmann/json.hpp>
 #include <set>
-#include <iterator>
 
 #include "odibr/atomic_file.h"
 #include "odibr/camera_convert.h"
@@ -38,7 +38,7 @@ bool isPlainName(const std::string& name) {
 
 // Reads the fields of one camera object and names file, camera and key in every error.
 class CameraReader {
-public:
+  public:
     CameraReader(const std::string& file, const json& object, std::string label)
         : m_file(file), m_object(object), m_label(std::move(label)) {}
 
@@ -81,8 +81,8 @@ public:
         const double d = v.is_number() ? v.get<double>() : 0.5;
         if (d != std::floor(d)) throw error(key, "expected an integer");
         if (d < lo || d > hi) {
-            throw error(key, "out of range [" + std::to_string(lo) + ", " + std::to_string(hi) +
-                                 "]");
+            throw error(key,
+                        "out of range [" + std::to_string(lo) + ", " + std::to_string(hi) + "]");
         }
         return int(d);
     }
@@ -109,7 +109,7 @@ public:
         return name;
     }
 
-private:
+  private:
     const std::string& m_file;
     const json& m_object;
     std::string m_label;
@@ -119,7 +119,7 @@ private:
 // the field it broke; also refuses documents nested deeper than a camera list ever is, and
 // duplicate keys (which JSON readers resolve differently).
 class JsonPath {
-public:
+  public:
     explicit JsonPath(const std::string& file) : m_file(file) {}
 
     void track(int depth, json::parse_event_t event, const json& parsed) {
@@ -128,8 +128,8 @@ public:
             case E::object_start:
             case E::array_start:
                 if (depth >= kMaxDepth) {
-                    throw Error(m_file, text(), "", "JSON nested deeper than " +
-                                                        std::to_string(kMaxDepth) + " levels");
+                    throw Error(m_file, text(), "",
+                                "JSON nested deeper than " + std::to_string(kMaxDepth) + " levels");
                 }
                 m_frames.push_back({event == E::array_start, 0, "", {}});
                 break;
@@ -147,7 +147,9 @@ public:
                 if (!m_frames.empty()) m_frames.pop_back();
                 next();
                 break;
-            case E::value: next(); break;
+            case E::value:
+                next();
+                break;
         }
     }
 
@@ -158,13 +160,13 @@ public:
             if (f.is_array) {
                 out += "[" + std::to_string(f.index) + "]";
             } else if (!f.key.empty()) {
-                out += (out.empty() ? "" : ".") + f.key;
+                out += (out.empty() ? "" : ".") + f.key.substr(0, kMaxText);
             }
         }
         return out;
     }
 
-private:
+  private:
     static constexpr int kMaxDepth = 64;
     static constexpr std::size_t kMaxText = 60;
     struct Frame {
@@ -251,7 +253,8 @@ CameraEntry readCamera(const std::string& file, const json& object, std::size_t 
 
     if (cam.projection == Projection::Perspective) {
         const Vec2d focal = r.numbers<2>("Focal");
-        if (!(focal[0] > 0) || !(focal[1] > 0)) throw r.error("Focal", "expected positive focal lengths");
+        if (!(focal[0] > 0) || !(focal[1] > 0))
+            throw r.error("Focal", "expected positive focal lengths");
         const Vec2d principal = r.numbers<2>("Principle_point");
         cam.fx = focal[0];
         cam.fy = focal[1];
@@ -294,7 +297,8 @@ CameraEntry readCamera(const std::string& file, const json& object, std::size_t 
     entry.depth_is_distance = cam.projection == Projection::Equirectangular;
     if (r.has("DepthType")) {
         const std::string t = r.text("DepthType");
-        if (t != "Planar" && t != "Distance") throw r.error("DepthType", "expected Planar or Distance");
+        if (t != "Planar" && t != "Distance")
+            throw r.error("DepthType", "expected Planar or Distance");
         if (cam.projection == Projection::Equirectangular && t == "Planar") {
             throw r.error("DepthType", "equirectangular depth is always a distance");
         }
@@ -385,7 +389,8 @@ std::string cameraListText(const CameraList& list) {
         c["BitDepthColor"] = entry.bit_depth_color;
         c["BitDepthDepth"] = entry.bit_depth_depth;
         c["HasInvalidDepth"] = entry.has_invalid_depth;
-        if (entry.depth_quantization == DepthQuantization::Linear) c["DepthQuantization"] = "Linear";
+        if (entry.depth_quantization == DepthQuantization::Linear)
+            c["DepthQuantization"] = "Linear";
         if (!entry.color_file.empty()) c["NameColor"] = entry.color_file;
         if (!entry.depth_file.empty()) c["NameDepth"] = entry.depth_file;
         cameras.push_back(std::move(c));

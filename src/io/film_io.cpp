@@ -21,7 +21,8 @@ void writeFilm(const std::filesystem::path& dir, const std::string& name, const 
     writeImageFile(dir / files.color, srgbEncoded(film.rgb), SampleType::Uint8);
     writeImageFile(dir / files.depth, film.depth, SampleType::Float);
     Image mask(film.width(), film.height(), 1);
-    for (std::size_t i = 0; i < film.holes.size(); ++i) mask.pixels[i] = film.holes[i] ? 1.0f : 0.0f;
+    for (std::size_t i = 0; i < film.holes.size(); ++i)
+        mask.pixels[i] = film.holes[i] ? 1.0f : 0.0f;
     writeImageFile(dir / files.holes, mask, SampleType::Uint8);
 }
 

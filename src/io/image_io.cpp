@@ -81,7 +81,8 @@ void checkPngChunks(const fs::path& file, const std::string& field) {
             throw Error(file.string(), field, "", "truncated PNG (in chunk " + type + ")");
         }
         if (bigEndian(head) != (crc ^ 0xffffffffu)) {
-            throw Error(file.string(), field, "", "corrupt PNG (CRC mismatch in chunk " + type + ")");
+            throw Error(file.string(), field, "",
+                        "corrupt PNG (CRC mismatch in chunk " + type + ")");
         }
         if (type == "IEND") return;
     }
@@ -146,8 +147,7 @@ void writeImageFile(const fs::path& file, const Image& image, SampleType type) {
         OIIO::ImageSpec spec(image.width, image.height, image.channels, format);
         if (image.channels == 1 && type == SampleType::Float) spec.channelnames = {"Y"};
         if (!output->open(temporary.string(), spec) ||
-            !output->write_image(OIIO::TypeDesc::FLOAT, image.pixels.data()) ||
-            !output->close()) {
+            !output->write_image(OIIO::TypeDesc::FLOAT, image.pixels.data()) || !output->close()) {
             throw Error(file.string(), "", "", "cannot write image: " + output->geterror());
         }
     });

@@ -69,8 +69,8 @@ std::vector<std::uint32_t> levelsOf(const fs::path& file, const StoredImage& sto
                 throw Error(file.string(), "camera '" + entry.camera.name + "' " + bits_key,
                             std::to_string(declared_bits),
                             "sample value " + std::to_string(level) + " at pixel " +
-                                std::to_string(p % in.width) + "," +
-                                std::to_string(p / in.width) + " exceeds the declared bit depth");
+                                std::to_string(p % in.width) + "," + std::to_string(p / in.width) +
+                                " exceeds the declared bit depth");
             }
             levels[p * used + c] = level;
         }
@@ -155,7 +155,9 @@ Image loadDepth(const fs::path& file, const CameraEntry& entry, std::size_t& inv
         // write depth) and an opaque alpha. Anything else is ambiguous.
         const int colours = in.channels <= 2 ? 1 : 3;
         const bool alpha = in.channels == 2 || in.channels == 4;
-        const auto same = [](float a, float b) { return a == b || (std::isnan(a) && std::isnan(b)); };
+        const auto same = [](float a, float b) {
+            return a == b || (std::isnan(a) && std::isnan(b));
+        };
         for (std::size_t p = 0; p < in.pixelCount(); ++p) {
             const float* px = &in.pixels[p * in.channels];
             const bool grey = colours == 1 || (same(px[0], px[1]) && same(px[0], px[2]));
@@ -163,8 +165,7 @@ Image loadDepth(const fs::path& file, const CameraEntry& entry, std::size_t& inv
                 throw Error(file.string(), fieldOf(entry, "depth") + " channels",
                             std::to_string(in.channels),
                             std::string("expected a single-channel depth map (pixel ") +
-                                std::to_string(p % in.width) + "," +
-                                std::to_string(p / in.width) +
+                                std::to_string(p % in.width) + "," + std::to_string(p / in.width) +
                                 (grey ? " is not opaque)" : " is not grey)"));
             }
         }
@@ -254,9 +255,9 @@ double medianNeighbourSpacing(const std::vector<Camera>& cameras) {
             if (i != j && d > 0) nearest[i] = std::min(nearest[i], d);
         }
     }
-    nearest.erase(std::remove(nearest.begin(), nearest.end(),
-                              std::numeric_limits<double>::infinity()),
-                  nearest.end());
+    nearest.erase(
+        std::remove(nearest.begin(), nearest.end(), std::numeric_limits<double>::infinity()),
+        nearest.end());
     if (nearest.empty()) return 0.0;
     std::nth_element(nearest.begin(), nearest.begin() + nearest.size() / 2, nearest.end());
     return nearest[nearest.size() / 2];

@@ -58,18 +58,26 @@ void catmullRom(double t, double* w) {
     w[3] = 0.5 * (t3 - t2);
 }
 
-// Colour of an input view at a continuous pixel, from the pixels that lie on the plane of the
-// hit surfel: bicubic (Catmull-Rom) when all 4 × 4 neighbours do, else bilinear over those of
-// the 2 × 2 that do; false when none does. `confidence` is the bilinear share of pixels
-// untouched by depth edges, whose colours are not mixed with another surface's.
+struct SurfaceSample {
+    float rgb[3];
+    double depth;      // the view's depth-map value, interpolated in inverse depth
+    bool complete;     // every bilinear neighbour of non-zero weight took part
+    float confidence;  // bilinear share of pixels untouched by depth edges
+};
+
+// Colour and depth of an input view at a continuous pixel, from the pixels that lie on the
+// plane of the hit surfel: bicubic (Catmull-Rom) when all 4 × 4 neighbours do, else bilinear
+// over those of the 2 × 2 that do; false when none does. Pixels touched by a depth edge mix
+// both sides' colours, hence the confidence.
 bool sampleOnSurface(const View& view, const std::vector<std::uint8_t>& edge_pixels,
                      const Vec2d& px, const Vec3d& plane_point, const Vec3d& plane_normal,
-                     float edge_threshold, float* rgb, float& confidence) {
+                     float edge_threshold, SurfaceSample& out) {
     const Camera& cam = view.camera();
     const double fx = px.x() - 0.5, fy = px.y() - 0.5;
     const int x0 = int(std::floor(fx)), y0 = int(std::floor(fy));
     const double ax = fx - x0, ay = fy - y0;
     const double plane = plane_point.dot(plane_normal);
+    const float own_depth = float(cam.depthOf(plane_point));
     // Which of the 4 × 4 pixels around (x0, y0) lie on the surfel's plane.
     bool on[4][4];
     int x_of[4];
@@ -89,7 +97,10 @@ bool sampleOnSurface(const View& view, const std::vector<std::uint8_t>& edge_pix
                 // The depth the surfel's plane predicts along this pixel's ray.
                 const double denom = cam.directionCamera({x + 0.5, y + 0.5}).dot(plane_normal);
                 const double predicted = std::abs(denom) < 1e-12 ? 0.0 : plane / denom;
-                agrees = z > 0 && predicted > 0 && sameSurface(z, float(predicted), edge_threshold);
+                // Either the plane or, where a noisy normal tilts it, the jump from the surfel's
+                // own depth says whether the pixel is on the surfel's surface.
+                agrees = z > 0 && ((predicted > 0 && sameSurface(z, float(predicted), edge_threshold)) ||
+                                   sameSurface(z, own_depth, edge_threshold));
             }
             on[j][i] = agrees;
             all_on = all_on && agrees;
@@ -100,7 +111,7 @@ bool sampleOnSurface(const View& view, const std::vector<std::uint8_t>& edge_pix
         catmullRom(ax, wx);
         catmullRom(ay, wy);
     }
-    double sum[3] = {0, 0, 0}, total = 0, clean = 0, bilinear_total = 0;
+    double sum[3] = {0, 0, 0}, depth = 0, total = 0, clean = 0, bilinear_total = 0;
     for (int j = 0; j < 4; ++j) {
         for (int i = 0; i < 4; ++i) {
             if (!on[j][i]) continue;
@@ -108,6 +119,8 @@ bool sampleOnSurface(const View& view, const std::vector<std::uint8_t>& edge_pix
             const double w = wx[i] * wy[j];
             const float* c = &view.color.pixels[view.color.index(x_of[i], y)];
             for (int k = 0; k < 3; ++k) sum[k] += w * c[k];
+            // Inverse depth is affine across a plane's image, so it interpolates exactly there.
+            depth += w / view.depth.at(x_of[i], y);
             total += w;
             if ((i == 1 || i == 2) && (j == 1 || j == 2)) {
                 const double b = (i == 2 ? ax : 1 - ax) * (j == 2 ? ay : 1 - ay);
@@ -117,8 +130,13 @@ bool sampleOnSurface(const View& view, const std::vector<std::uint8_t>& edge_pix
         }
     }
     if (!(total > 0)) return false;
-    for (int k = 0; k < 3; ++k) rgb[k] = float(std::max(0.0, sum[k] / total));
-    confidence = bilinear_total > 0 ? float(clean / bilinear_total) : 0.0f;
+    for (int k = 0; k < 3; ++k) out.rgb[k] = float(std::max(0.0, sum[k] / total));
+    out.depth = total / depth;
+    out.confidence = bilinear_total > 0 ? float(clean / bilinear_total) : 0.0f;
+    const auto negligible = [](double weight) { return weight < 1e-6; };
+    out.complete = (on[1][1] || negligible((1 - ax) * (1 - ay))) &&
+                   (on[1][2] || negligible(ax * (1 - ay))) && (on[2][1] || negligible((1 - ax) * ay)) &&
+                   (on[2][2] || negligible(ax * ay));
     return true;
 }
 
@@ -185,9 +203,10 @@ struct RayRenderer::Impl {
 
     // Traces the ray through a continuous pixel position: its active cameras (by the disk
     // window, heaviest first) and their first hits within the z-band of the nearest. Later
-    // cameras only search up to that band, which Embree uses to cull.
+    // cameras only search up to that band, which Embree uses to cull. With `own_hits` every
+    // active camera keeps its own first hit, whatever the others hit.
     void traceRay(const ViewContext& ctx, const std::vector<int>& slots, const Vec2d& px,
-                  Vec3d& d, std::vector<CameraHit>& hits) const {
+                  Vec3d& d, std::vector<CameraHit>& hits, bool own_hits = false) const {
         thread_local std::vector<ActiveCamera> active;
         d = ctx.view.rayDirection(px);
         const Vec3f df = d.cast<float>();
@@ -209,6 +228,7 @@ struct RayRenderer::Impl {
         float t_min = t_limit;
         for (const ActiveCamera& a : active) {
             SurfelScene::Hit hit;
+            if (own_hits) t_limit = std::numeric_limits<float>::infinity();
             if (!ctx.scenes[a.slot]->intersect(ctx.origin_f, df, t_limit, hit)) continue;
             hits.push_back({hit.t, a.weight, a.slot, hit.surfel});
             if (hit.t < t_min) {
@@ -216,6 +236,7 @@ struct RayRenderer::Impl {
                 t_limit = std::nextafter(t_min * band, std::numeric_limits<float>::infinity());
             }
         }
+        if (own_hits) return;
         hits.erase(std::remove_if(hits.begin(), hits.end(),
                                   [&](const CameraHit& h) {
                                       return !withinZBand(h.t, t_min, settings.blend.zband);
@@ -239,26 +260,60 @@ struct RayRenderer::Impl {
                std::pow(ratio, kResolutionPower);
     }
 
-    // Returns the colour's confidence in [0, 1] (see sampleOnSurface).
-    float hitColour(const ViewContext& ctx, const CameraHit& hit, const Vec3d& point, float* rgb) const {
+    // Colour of camera `slot` at a hit, and the hit moved onto that camera's depth map: the
+    // surfel tells which surface the ray meets, the depth map where (exactly on planes, where
+    // a neighbour's disc or a tangent disc on a curved surface would be off). The hit's t is
+    // updated;
+    // the returned colour confidence is in [0, 1] (see sampleOnSurface).
+    float sampleHit(const ViewContext& ctx, CameraHit& hit, const Vec3d& d, float* rgb) const {
         const int c = ctx.candidates[hit.slot];
         const View& input = light_field.views[c];
         const Camera& cam = cameras[c];
         const SurfelSet& surfels = ctx.scenes[hit.slot]->surfels();
-        const Vec3d p = cam.toCamera(point);
         const Vec3d plane_point = cam.toCamera(surfels.centre(hit.surfel).cast<double>() + origin);
         const Vec3d plane_normal = cam.R_wc.transpose() * surfels.normal(hit.surfel).cast<double>();
-        const auto px = cam.projectCamera(p);
-        float confidence = 0;
-        if (px && sampleOnSurface(input, surfels.edge_pixels, *px, plane_point, plane_normal,
-                                  settings.surfels.edge_threshold, rgb,
-                                  confidence)) {
-            return confidence;
+        // The ray in the input camera's frame: o + t·dir.
+        const Vec3d o = cam.toCamera(ctx.view.C), dir = cam.R_wc.transpose() * d;
+        SurfaceSample sample;
+        bool sampled = false;
+        double t = hit.t;
+        for (int iteration = 0; iteration < 2; ++iteration) {
+            const auto px = cam.projectCamera(o + t * dir);
+            if (!px || !sampleOnSurface(input, surfels.edge_pixels, *px, plane_point, plane_normal,
+                                        settings.surfels.edge_threshold, sample)) {
+                break;
+            }
+            // Colour where the disc was hit blends best across cameras (measured); depth moves
+            // on to the depth map.
+            if (!sampled) std::copy(sample.rgb, sample.rgb + 3, rgb);
+            sampled = true;
+            // Beside a missing neighbour the depth would be extrapolated: the disc is better.
+            if (!sample.complete) break;
+            const double refined = alongRayAtDepth(cam, o, dir, sample.depth);
+            // A refinement that leaves the surfel's neighbourhood is not trusted.
+            if (!(std::abs(refined - hit.t) <= settings.surfels.edge_threshold * hit.t)) break;
+            t = refined;
+        }
+        if (sampled) {
+            hit.t = float(t);
+            return sample.confidence;
         }
         const std::uint32_t own_pixel = surfels.pixels[hit.surfel];
         const float* own = &input.color.pixels[3 * std::size_t(own_pixel)];
         std::copy(own, own + 3, rgb);
         return surfels.edge_pixels[own_pixel] ? 0.0f : 1.0f;
+    }
+
+    // The t at which o + t·dir (camera frame) has the given depth-map value.
+    static double alongRayAtDepth(const Camera& cam, const Vec3d& o, const Vec3d& dir, double depth) {
+        if (cam.projection == Projection::Perspective) {
+            return std::abs(dir.z()) < 1e-12 ? std::numeric_limits<double>::quiet_NaN()
+                                             : (depth - o.z()) / dir.z();
+        }
+        // |o + t·dir| = depth with |dir| = 1: the far root (the ray leaves the sphere there).
+        const double b = o.dot(dir), c = o.squaredNorm() - depth * depth;
+        const double disc = b * b - c;
+        return disc < 0 ? std::numeric_limits<double>::quiet_NaN() : -b + std::sqrt(disc);
     }
 };
 
@@ -277,15 +332,16 @@ Film RayRenderer::render(const Camera& view) const {
     // Blended colour, depth and weight of the ray through a continuous pixel position;
     // false for a miss.
     const auto shade = [&](const std::vector<int>& slots, const Vec2d& px, double pixel_angle,
-                           double* rgb_out, double* depth_out, double* weight_out) {
+                           double* rgb_out, double* depth_out, double* weight_out,
+                           bool own_hits = false) {
         thread_local std::vector<CameraHit> hits;
         Vec3d d;
-        impl.traceRay(ctx, slots, px, d, hits);
+        impl.traceRay(ctx, slots, px, d, hits, own_hits);
         if (hits.empty()) return false;
         double sum[3] = {0, 0, 0}, t_sum = 0, w_sum = 0, colour_sum = 0;
-        for (const CameraHit& h : hits) {
+        for (CameraHit& h : hits) {
             float rgb[3];
-            const float confidence = impl.hitColour(ctx, h, view.C + double(h.t) * d, rgb);
+            const float confidence = impl.sampleHit(ctx, h, d, rgb);
             const double cw = double(h.weight) * impl.colourFactor(ctx, h, d, pixel_angle, confidence);
             for (int k = 0; k < 3; ++k) sum[k] += cw * rgb[k];
             colour_sum += cw;
@@ -312,7 +368,9 @@ Film RayRenderer::render(const Camera& view) const {
     });
 
     // Pass 2: where the view's own depth has an edge, colour is the mean of n × n stratified
-    // rays, so that the pixel mixes both surfaces by coverage as a camera's pixel does. Depth
+    // rays, so that the pixel mixes both surfaces by coverage as a camera's pixel does. Each
+    // camera contributes its own first hit there: the blend then follows the cameras' average
+    // silhouette, where the z-band would follow their union and grow the near surface. Depth
     // stays that of the centre ray, never a mix of two surfaces.
     const int n = impl.settings.edge_samples_per_axis;
     if (n <= 1) return film;
@@ -336,7 +394,7 @@ Film RayRenderer::render(const Camera& view) const {
         int samples = 0;
         for (int j = 0; j < n; ++j) {
             for (int i = 0; i < n; ++i) {
-                if (!shade(slots, {x + (i + 0.5) / n, y + (j + 0.5) / n}, angle, rgb, &depth, &weight)) continue;
+                if (!shade(slots, {x + (i + 0.5) / n, y + (j + 0.5) / n}, angle, rgb, &depth, &weight, true)) continue;
                 for (int k = 0; k < 3; ++k) sum[k] += rgb[k];
                 ++samples;
             }

@@ -3,7 +3,9 @@
 #include <tbb/parallel_for.h>
 
 #include <algorithm>
+#include <array>
 #include <cmath>
+#include <limits>
 #include <optional>
 
 namespace odibr {
@@ -50,19 +52,25 @@ public:
         return false;
     }
 
-    // Whether the pixel is on the near side of a depth edge: some 4-neighbour is missing or
-    // lies on a farther surface.
-    [[nodiscard]] bool silhouette(int x, int y, float threshold) const {
+    // Whether pixel (nx, ny) lies beyond a depth edge from a pixel at depth z: missing, or on
+    // a farther surface.
+    [[nodiscard]] bool beyondEdge(int nx, int ny, float z, float threshold) const {
+        return !valid(nx, ny) || (depth(nx, ny) > z && !sameSurface(z, depth(nx, ny), threshold));
+    }
+
+    // Calls visit(direction, adjacent) with the camera-frame centre ray of every pixel within
+    // `reach` pixels that lies beyond a depth edge from (x, y); `adjacent` for 8-neighbours.
+    template <typename Visit>
+    void forEachBeyondEdge(int x, int y, int reach, float threshold, Visit&& visit) const {
         const float z = depth(x, y);
-        const int offsets[4][2] = {{1, 0}, {-1, 0}, {0, 1}, {0, -1}};
-        for (const auto& o : offsets) {
-            const int nx = x + o[0], ny = y + o[1];
-            if (nx < 0 || ny < 0 || nx >= m_w || ny >= m_h) continue;  // the image border is no edge
-            if (!valid(nx, ny)) return true;
-            const float zn = depth(nx, ny);
-            if (zn > z && !sameSurface(z, zn, threshold)) return true;
+        for (int ny = std::max(0, y - reach); ny <= std::min(m_h - 1, y + reach); ++ny) {
+            for (int nx = std::max(0, x - reach); nx <= std::min(m_w - 1, x + reach); ++nx) {
+                if (beyondEdge(nx, ny, z, threshold)) {
+                    const bool adjacent = std::abs(nx - x) <= 1 && std::abs(ny - y) <= 1;
+                    visit(m_cam.directionCamera({nx + 0.5, ny + 0.5}), adjacent);
+                }
+            }
         }
-        return false;
     }
 
 private:
@@ -71,19 +79,26 @@ private:
     int m_w, m_h;
 };
 
-// Farthest point where a pixel-corner ray meets the disc's plane; nullopt when a corner ray
-// runs (nearly) parallel to the plane or meets it behind the camera.
-std::optional<double> footprintRadius(const Vec3d& centre, const Vec3d& normal,
-                                      const Vec3d* corners) {
-    double radius = 0;
+// Where the four corner rays of a pixel ((x, y), (x+1, y), (x, y+1), (x+1, y+1)) meet the
+// disc's plane; nullopt when one runs (nearly) parallel to it or meets it behind the camera.
+std::optional<std::array<Vec3d, 4>> footprintCorners(const Vec3d& centre, const Vec3d& normal,
+                                                     const Vec3d* corner_rays) {
+    std::array<Vec3d, 4> points;
     const double plane = centre.dot(normal);
     for (int k = 0; k < 4; ++k) {
-        const double denom = corners[k].dot(normal);
+        const double denom = corner_rays[k].dot(normal);
         if (std::abs(denom) < 1e-12) return std::nullopt;
         const double s = plane / denom;
         if (!(s > 0)) return std::nullopt;
-        radius = std::max(radius, (corners[k] * s - centre).norm());
+        points[k] = corner_rays[k] * s;
     }
+    return points;
+}
+
+// The disc that covers the pixel's footprint: its farthest corner.
+double circumradius(const Vec3d& centre, const std::array<Vec3d, 4>& corners) {
+    double radius = 0;
+    for (const Vec3d& c : corners) radius = std::max(radius, (c - centre).norm());
     return radius;
 }
 
@@ -130,13 +145,25 @@ SurfelSet buildSurfels(const View& view, const Vec3d& origin, const SurfelSettin
                                       geometry.cornerDirection(x + 1, y),
                                       geometry.cornerDirection(x, y + 1),
                                       geometry.cornerDirection(x + 1, y + 1)};
-            const double fronto = footprintRadius(p, facing, corners).value_or(0.0);
-            const double cap = settings.max_stretch * fronto;
-            double radius = std::min(footprintRadius(p, normal, corners).value_or(cap), cap);
-            // A disc circumscribes its pixel; on a silhouette that would grow the near surface
-            // over the far one by up to 0.7 px, so silhouette discs are inscribed instead.
-            if (geometry.silhouette(x, y, settings.edge_threshold)) radius *= std::sqrt(0.5);
-
+            const auto fronto = footprintCorners(p, facing, corners);
+            const double cap = settings.max_stretch * (fronto ? circumradius(p, *fronto) : 0.0);
+            const auto footprint = footprintCorners(p, normal, corners);
+            double radius = std::min(footprint ? circumradius(p, *footprint) : cap, cap);
+            // A disc circumscribes its pixel's footprint and, where the footprint is long and
+            // thin, reaches pixels on either side of it. It must never cover the ray of a pixel
+            // across a depth edge, which would grow the near surface over the far one: toward
+            // a neighbour it stops halfway (where the edge lies), before farther pixels just
+            // short of their rays.
+            const double fronto_radius = fronto ? circumradius(p, *fronto) : radius;
+            const int reach = int(std::ceil(radius / std::max(fronto_radius, 1e-30) * std::sqrt(0.5)));
+            const double plane = p.dot(normal);
+            geometry.forEachBeyondEdge(
+                x, y, reach, settings.edge_threshold, [&](const Vec3d& ray, bool adjacent) {
+                    const double denom = ray.dot(normal);
+                    const double s = std::abs(denom) < 1e-12 ? -1.0 : plane / denom;
+                    const double share = adjacent ? 0.5 : 0.95;
+                    radius = std::min(radius, s > 0 ? share * (ray * s - p).norm() : radius * std::sqrt(0.5));
+                });
             const Vec3d centre = R * p + C;
             const Vec3d n_world = R * normal;
             float* c = &set.centres[4 * std::size_t(slot)];

@@ -72,6 +72,9 @@ struct SourceCamera {
     Vec3d view_in_input;              // virtual centre in the input camera frame
 };
 
+// A camera whose pixels cover k times the view pixel's area at a point weighs k^-2.
+constexpr double kResolutionPower = 4.0;
+
 enum SplatClass { kNearestClass = 0, kNeighbourClass = 1 };
 
 class Splatter {
@@ -159,12 +162,17 @@ Film ForwardWarper::render(const Camera& view) const {
             const float z = depth_row[x];
             if (z == 0) continue;
             const Vec3d p_in = in.unprojectCamera({x + 0.5, y + 0.5}, z);
-            const double w = window.weight(src.view_in_input, Vec3d(p_in - src.view_in_input),
-                                           disk_centre, disk_axis);
+            double w = window.weight(src.view_in_input, Vec3d(p_in - src.view_in_input),
+                                     disk_centre, disk_axis);
             if (!(w > 0)) continue;
             const Vec3d p_view = src.view_from_input * p_in + src.input_in_view;
             const auto px = view.projectCamera(p_view);
             if (!px) continue;
+            // Cameras that sample the surface more coarsely than the view blur it
+            // (dissertation §4.5, detail): compare the pixels' footprints at the point.
+            const double ratio = (p_view.norm() * std::sqrt(view.pixelSolidAngle(*px))) /
+                                 (p_in.norm() * std::sqrt(in.pixelSolidAngle({x + 0.5, y + 0.5})));
+            if (ratio < 1) w *= std::pow(ratio, kResolutionPower);
             visit(*px, float(view.depthOf(p_view)), w, color_row + 3 * x);
         }
     };

@@ -6,7 +6,7 @@ build=${1:-build}
 data=data/classroom_front
 out=$build/demo
 
-for method in warp; do
+for method in ray warp; do
   echo "== odibr render --method $method"
   "$build/odibr" render "$data" --views "$data/gt/cameras.json" --out "$out/$method" --method "$method"
   echo "== odibr eval ($method)"

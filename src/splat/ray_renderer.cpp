@@ -37,6 +37,19 @@ double pixelAngle(const Camera& view, int x, int y) {
         (view.rayDirection({x + 0.5, y + 1.0}) - view.rayDirection({x + 0.5, y + 0.0})).norm());
 }
 
+// Whether a pixel of a rendered depth image lies on a depth edge: some 8-neighbour is a hole
+// or on another surface.
+bool onDepthEdge(const Image& depth, int x, int y, float threshold) {
+    const float z = depth.at(x, y);
+    for (int ny = std::max(0, y - 1); ny <= std::min(depth.height - 1, y + 1); ++ny) {
+        for (int nx = std::max(0, x - 1); nx <= std::min(depth.width - 1, x + 1); ++nx) {
+            const float zn = depth.at(nx, ny);
+            if (zn == 0 || !sameSurface(z, zn, threshold)) return true;
+        }
+    }
+    return false;
+}
+
 struct ActiveCamera {
     float weight;
     int slot;  // index into the view's scene list
@@ -93,14 +106,16 @@ bool sampleOnSurface(const View& view, const std::vector<std::uint8_t>& edge_pix
             const int x = x_of[i];
             bool agrees = false;
             if (x >= 0 && y >= 0 && x < cam.width && y < cam.height) {
+                // Either a small jump from the surfel's own depth or, on a slanted surface, the
+                // depth its plane predicts along this pixel's ray says whether the pixel is on
+                // the surfel's surface (the first is cheaper and robust to noisy normals).
                 const float z = view.depth.at(x, y);
-                // The depth the surfel's plane predicts along this pixel's ray.
-                const double denom = cam.directionCamera({x + 0.5, y + 0.5}).dot(plane_normal);
-                const double predicted = std::abs(denom) < 1e-12 ? 0.0 : plane / denom;
-                // Either the plane or, where a noisy normal tilts it, the jump from the surfel's
-                // own depth says whether the pixel is on the surfel's surface.
-                agrees = z > 0 && ((predicted > 0 && sameSurface(z, float(predicted), edge_threshold)) ||
-                                   sameSurface(z, own_depth, edge_threshold));
+                agrees = z > 0 && sameSurface(z, own_depth, edge_threshold);
+                if (z > 0 && !agrees) {
+                    const double denom = cam.directionCamera({x + 0.5, y + 0.5}).dot(plane_normal);
+                    const double predicted = std::abs(denom) < 1e-12 ? 0.0 : plane / denom;
+                    agrees = predicted > 0 && sameSurface(z, float(predicted), edge_threshold);
+                }
             }
             on[j][i] = agrees;
             all_on = all_on && agrees;
@@ -292,7 +307,9 @@ struct RayRenderer::Impl {
             const double refined = alongRayAtDepth(cam, o, dir, sample.depth);
             // A refinement that leaves the surfel's neighbourhood is not trusted.
             if (!(std::abs(refined - hit.t) <= settings.surfels.edge_threshold * hit.t)) break;
+            const bool converged = std::abs(refined - t) <= 1e-7 * t;
             t = refined;
+            if (converged) break;
         }
         if (sampled) {
             hit.t = float(t);
@@ -377,18 +394,7 @@ Film RayRenderer::render(const Camera& view) const {
     const Image centre_depth = film.depth;
     const float threshold = impl.settings.surfels.edge_threshold;
     impl.forEachPixel(ctx, [&](int x, int y, const std::vector<int>& slots) {
-        const float z = centre_depth.at(x, y);
-        if (z == 0) return;
-        bool on_edge = false;
-        for (int dy = -1; dy <= 1 && !on_edge; ++dy) {
-            for (int dx = -1; dx <= 1 && !on_edge; ++dx) {
-                const int nx = x + dx, ny = y + dy;
-                if (nx < 0 || ny < 0 || nx >= view.width || ny >= view.height) continue;
-                const float zn = centre_depth.at(nx, ny);
-                on_edge = zn == 0 || !sameSurface(z, zn, threshold);
-            }
-        }
-        if (!on_edge) return;
+        if (centre_depth.at(x, y) == 0 || !onDepthEdge(centre_depth, x, y, threshold)) return;
         const double angle = pixelAngle(view, x, y);
         double sum[3] = {0, 0, 0}, rgb[3], depth, weight;
         int samples = 0;
@@ -409,11 +415,32 @@ std::size_t RayRenderer::traceOnly(const Camera& view) const {
     const Impl& impl = *m_impl;
     const Impl::ViewContext ctx = impl.begin(view);
     std::atomic<std::size_t> hit_count{0};
+    // The same first-hit queries as render(): the centre rays, then the edge pixels' rays.
+    Image depth(view.width, view.height, 1);
+    const bool planar = view.projection == Projection::Perspective;
     impl.forEachPixel(ctx, [&](int x, int y, const std::vector<int>& slots) {
         thread_local std::vector<CameraHit> hits;
         Vec3d d;
         impl.traceRay(ctx, slots, {x + 0.5, y + 0.5}, d, hits);
+        for (const CameraHit& h : hits) {
+            const float z = h.t * float(planar ? d.dot(view.axis()) : 1.0);
+            depth.at(x, y) = std::max(depth.at(x, y), z);
+        }
         hit_count.fetch_add(hits.size(), std::memory_order_relaxed);
+    });
+    const int n = impl.settings.edge_samples_per_axis;
+    if (n <= 1) return hit_count.load();
+    const float threshold = impl.settings.surfels.edge_threshold;
+    impl.forEachPixel(ctx, [&](int x, int y, const std::vector<int>& slots) {
+        if (depth.at(x, y) == 0 || !onDepthEdge(depth, x, y, threshold)) return;
+        thread_local std::vector<CameraHit> hits;
+        Vec3d d;
+        for (int j = 0; j < n; ++j) {
+            for (int i = 0; i < n; ++i) {
+                impl.traceRay(ctx, slots, {x + (i + 0.5) / n, y + (j + 0.5) / n}, d, hits, true);
+                hit_count.fetch_add(hits.size(), std::memory_order_relaxed);
+            }
+        }
     });
     return hit_count.load();
 }

@@ -85,7 +85,7 @@ TEST(CameraConventions, MpegJsonMatchesExplicitOpenCvMatricesOnGroundTruthViews)
 TEST(CameraConventions, MpegAxesYawLeftPitchDownRollClockwise) {
     // Camera looks along world +X at zero rotation; yaw 90 turns it to +Y (left).
     Mat3d R = worldFromCameraFromMpeg({0, 0, 0});
-    EXPECT_LT((R.col(2) - Vec3d(1, 0, 0)).norm(), 1e-12);  // forward
+    EXPECT_LT((R.col(2) - Vec3d(1, 0, 0)).norm(), 1e-12);   // forward
     EXPECT_LT((R.col(0) - Vec3d(0, -1, 0)).norm(), 1e-12);  // image right = world −Y
     EXPECT_LT((R.col(1) - Vec3d(0, 0, -1)).norm(), 1e-12);  // image down = world −Z
     R = worldFromCameraFromMpeg({90, 0, 0});

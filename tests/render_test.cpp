@@ -20,7 +20,8 @@
 namespace odibr {
 namespace {
 
-const std::filesystem::path kSample = std::filesystem::path(ODIBR_SOURCE_DIR) / "data" / "classroom_front";
+const std::filesystem::path kSample =
+    std::filesystem::path(ODIBR_SOURCE_DIR) / "data" / "classroom_front";
 
 BlendSettings autoBlend(const LightField& lf, const std::vector<Camera>& views,
                         Falloff falloff = Falloff::Gaussian) {
@@ -54,7 +55,8 @@ double maxRelativeDepthError(const Film& film, const Image& truth) {
 }
 
 // A light field rendered in memory by the exact synthetic tracer.
-LightField synthLightField(const SynthScene& scene, const std::vector<Camera>& cameras, int samples) {
+LightField synthLightField(const SynthScene& scene, const std::vector<Camera>& cameras,
+                           int samples) {
     LightField lf;
     for (const Camera& c : cameras) {
         View v;
@@ -86,16 +88,21 @@ INSTANTIATE_TEST_SUITE_P(Renderers, IdentityTest, ::testing::Values("ray", "warp
 TEST(RayRenderer, HitsAnalyticSurfacesWithinOneTenThousandth) {
     SynthScene scene;
     Texture checker{Texture::Pattern::Checker, Vec3d(0.8, 0.7, 0.2), Vec3d(0.1, 0.2, 0.6), 0.15};
-    scene.objects.push_back({"plane", Quad{Vec3d(2.5, -3, -3), Vec3d(0, 6, 0), Vec3d(-1, 0, 6)}, {checker, 0}});
-    Texture noise{Texture::Pattern::Noise, Vec3d(0.9, 0.3, 0.3), Vec3d(0.2, 0.8, 0.4), 0.1, Vec3d::UnitX(), 3};
+    scene.objects.push_back(
+        {"plane", Quad{Vec3d(2.5, -3, -3), Vec3d(0, 6, 0), Vec3d(-1, 0, 6)}, {checker, 0}});
+    Texture noise{Texture::Pattern::Noise, Vec3d(0.9, 0.3, 0.3),
+                  Vec3d(0.2, 0.8, 0.4),    0.1,
+                  Vec3d::UnitX(),          3};
     scene.objects.push_back({"sphere", Sphere{Vec3d(1.6, 0.3, -0.1), 0.35}, {noise, 0}});
 
     CameraSettings settings;
     settings.width = settings.height = 256;
     settings.fov_deg = 100;
-    const LightField lf = synthLightField(scene, makeRig(parseRigSpec("icosphere:1:0.1"), settings), 1);
+    const LightField lf =
+        synthLightField(scene, makeRig(parseRigSpec("icosphere:1:0.1"), settings), 1);
     RaySettings ray;
-    Camera view = makeCamera(settings, "view", Vec3d(0.02, -0.03, 0.01), worldFromCameraFromMpeg({8, 4, 0}));
+    Camera view =
+        makeCamera(settings, "view", Vec3d(0.02, -0.03, 0.01), worldFromCameraFromMpeg({8, 4, 0}));
     ray.blend = autoBlend(lf, {view});
     const RayRenderer renderer(lf, ray);
     const Film film = renderer.render(view);
@@ -119,8 +126,10 @@ TEST(Renderers, SyntheticPlaneViewAbove40dB) {
     CameraSettings settings;
     settings.width = settings.height = 96;
     settings.fov_deg = 90;
-    const LightField lf = synthLightField(scene, makeRig(parseRigSpec("icosphere:1:0.2"), settings), 3);
-    const Camera view = makeCamera(settings, "view", Vec3d(0.05, 0.05, -0.03), worldFromCameraFromMpeg({10, -5, 3}));
+    const LightField lf =
+        synthLightField(scene, makeRig(parseRigSpec("icosphere:1:0.2"), settings), 3);
+    const Camera view = makeCamera(settings, "view", Vec3d(0.05, 0.05, -0.03),
+                                   worldFromCameraFromMpeg({10, -5, 3}));
     Image truth_color, truth_depth;
     renderView(scene, view, 3, truth_color, truth_depth);
     for (const std::string method : {"ray", "warp"}) {
@@ -144,14 +153,14 @@ TEST(Renderers, ClassroomGroundTruthViews) {
         for (const View& v : gt.views) {
             const Film film = renderer->render(v.camera());
             const double p = psnrAgainst(film, v.color);
-            std::printf("%-5s %-26s psnr_valid %.3f  holes %.4f %%\n", methods[m], v.camera().name.c_str(),
-                        p, 100 * film.holeFraction());
+            std::printf("%-5s %-26s psnr_valid %.3f  holes %.4f %%\n", methods[m],
+                        v.camera().name.c_str(), p, 100 * film.holeFraction());
             psnr[m] += p / gt.views.size();
             holes[m] += film.holeFraction() / gt.views.size();
         }
     }
-    std::printf("mean psnr_valid: warp %.3f, ray %.3f dB; holes: warp %.4f %%, ray %.4f %%\n", psnr[0],
-                psnr[1], 100 * holes[0], 100 * holes[1]);
+    std::printf("mean psnr_valid: warp %.3f, ray %.3f dB; holes: warp %.4f %%, ray %.4f %%\n",
+                psnr[0], psnr[1], 100 * holes[0], 100 * holes[1]);
     EXPECT_GE(psnr[0], 37.1);
     EXPECT_GE(psnr[1], 39.1);
     EXPECT_GE(psnr[1], psnr[0] + 0.5);
@@ -190,7 +199,8 @@ TEST(CameraCulling, ConservativeForViewsAndTiles) {
         view.R_wc = worldFromCameraFromMpeg({yaw(rng), pitch(rng), yaw(rng) / 6});
         const double radius = 0.05 + 0.1 * (trial % 5);
         const std::vector<int> kept = camerasWithinWindow(viewCone(view), cameras, radius);
-        const std::vector<int> tile = camerasWithinWindow(pixelRegionCone(view, 32, 64, 48, 80), cameras, radius);
+        const std::vector<int> tile =
+            camerasWithinWindow(pixelRegionCone(view, 32, 64, 48, 80), cameras, radius);
         for (int y = 0; y < view.height; y += 5) {
             for (int x = 0; x < view.width; x += 5) {
                 const Vec3d d = view.rayDirection({x + 0.5, y + 0.5});
@@ -215,7 +225,8 @@ TEST(AutoRadius, CoverageNeedFromTheClassroomRigCentre) {
     std::vector<Camera> inputs;
     for (const auto& e : rig.cameras) inputs.push_back(e.camera);
     std::vector<Camera> views;
-    for (const YawPitchRoll a : {YawPitchRoll{0, 0, 0}, {90, 0, 0}, {180, 0, 0}, {-90, 0, 0}, {0, 90, 0}, {0, -90, 0}}) {
+    for (const YawPitchRoll a :
+         {YawPitchRoll{0, 0, 0}, {90, 0, 0}, {180, 0, 0}, {-90, 0, 0}, {0, 90, 0}, {0, -90, 0}}) {
         Camera v = inputs.front();
         v.C = Vec3d::Zero();
         v.R_wc = worldFromCameraFromMpeg(a);

@@ -19,9 +19,8 @@ fs::path sharedDataset(const std::string& name) {
 
 ScratchDir::ScratchDir(const std::string& label) {
     static std::atomic<int> counter{0};  // runOdibr may be called from several threads
-    m_path = fs::temp_directory_path() /
-             ("odibr-test-" + std::to_string(::getpid()) + "-" + std::to_string(counter++) + "-" +
-              label);
+    m_path = fs::temp_directory_path() / ("odibr-test-" + std::to_string(::getpid()) + "-" +
+                                          std::to_string(counter++) + "-" + label);
     fs::remove_all(m_path);
     fs::create_directories(m_path);
 }
@@ -34,8 +33,8 @@ ScratchDir::~ScratchDir() {
 CliResult runOdibr(const std::string& arguments) {
     const ScratchDir capture("cli");
     const fs::path out = capture / "stdout", err = capture / "stderr";
-    const std::string command = std::string(ODIBR_BINARY) + " " + arguments + " >" + out.string() +
-                                " 2>" + err.string();
+    const std::string command =
+        std::string(ODIBR_BINARY) + " " + arguments + " >" + out.string() + " 2>" + err.string();
     const int status = std::system(command.c_str());
     return {WIFEXITED(status) ? WEXITSTATUS(status) : -1, readText(out), readText(err)};
 }

@@ -13,7 +13,7 @@ std::filesystem::path sharedDataset(const std::string& name);
 
 // A fresh, empty folder under the build's scratch space, removed when the object dies.
 class ScratchDir {
-public:
+  public:
     explicit ScratchDir(const std::string& label);
     ~ScratchDir();
     ScratchDir(const ScratchDir&) = delete;
@@ -23,7 +23,7 @@ public:
         return m_path / name;
     }
 
-private:
+  private:
     std::filesystem::path m_path;
 };
 
@@ -40,6 +40,6 @@ std::string readText(const std::filesystem::path& file);
 
 }  // namespace odibr::test
 
-#define ODIBR_REQUIRE_SHARED(var, name)                                       \
-    const std::filesystem::path var = ::odibr::test::sharedDataset(name);     \
+#define ODIBR_REQUIRE_SHARED(var, name)                                   \
+    const std::filesystem::path var = ::odibr::test::sharedDataset(name); \
     if (var.empty()) GTEST_SKIP() << "../shared/data/" << name << " is absent"

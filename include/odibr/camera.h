@@ -18,7 +18,9 @@ enum class Projection { Perspective, Equirectangular };
 struct Distortion {
     double k1 = 0, k2 = 0, p1 = 0, p2 = 0, k3 = 0;
 
-    [[nodiscard]] bool isZero() const { return k1 == 0 && k2 == 0 && p1 == 0 && p2 == 0 && k3 == 0; }
+    [[nodiscard]] bool isZero() const {
+        return k1 == 0 && k2 == 0 && p1 == 0 && p2 == 0 && k3 == 0;
+    }
     [[nodiscard]] Vec2d distort(const Vec2d& n) const;
     // Inverse of distort() by Newton iteration; exact to ~1e-14 inside the valid field of view.
     [[nodiscard]] Vec2d undistort(const Vec2d& d) const;
@@ -45,7 +47,9 @@ struct Camera {
     double depth_near = 0, depth_far = 0;  // declared depth range in metres (0 when unknown)
 
     [[nodiscard]] Vec3d axis() const { return R_wc.col(2); }
-    [[nodiscard]] Vec3d toCamera(const Vec3d& world) const { return R_wc.transpose() * (world - C); }
+    [[nodiscard]] Vec3d toCamera(const Vec3d& world) const {
+        return R_wc.transpose() * (world - C);
+    }
     [[nodiscard]] Vec3d toWorld(const Vec3d& cam) const { return R_wc * cam + C; }
     [[nodiscard]] bool contains(const Vec2d& px) const {
         return px.x() >= 0 && px.y() >= 0 && px.x() < width && px.y() < height;

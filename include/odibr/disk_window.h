@@ -63,10 +63,10 @@ struct DiskWindow {
 // its data, lose ≈ 4 dB on the classroom rig). Pass a radius for view-dependent scenes that
 // need the nearest cameras only.
 struct RadiusChoice {
-    double radius = 0;          // the radius to use
-    double base = 0;            // factor × spacing
-    double needed = 0;          // smallest radius covering every coverable sampled ray
-    double spacing = 0;         // median neighbour spacing of the inputs
+    double radius = 0;   // the radius to use
+    double base = 0;     // factor × spacing
+    double needed = 0;   // smallest radius covering every coverable sampled ray
+    double spacing = 0;  // median neighbour spacing of the inputs
     std::size_t sampled_rays = 0;
     std::size_t unseen_rays = 0;  // rays no input camera sees at all (no radius helps)
 };
@@ -85,8 +85,7 @@ struct ViewCone {
 // the cone may cross: a conservative test of the cone against the cone of lines from its apex
 // through each disk, and against the directions the camera looks.
 [[nodiscard]] std::vector<int> camerasWithinWindow(const ViewCone& cone,
-                                                   const std::vector<Camera>& inputs,
-                                                   double radius,
+                                                   const std::vector<Camera>& inputs, double radius,
                                                    const std::vector<int>* among = nullptr);
 
 [[nodiscard]] double baseRadiusFactor(Falloff falloff);

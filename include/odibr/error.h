@@ -8,7 +8,7 @@
 namespace odibr {
 
 class Error : public std::runtime_error {
-public:
+  public:
     // file: the input file (or folder) at fault; field: the key, camera or option;
     // value: the offending value as text; reason: what is wrong with it.
     Error(std::string file, std::string field, std::string value, const std::string& reason);
@@ -17,7 +17,7 @@ public:
     [[nodiscard]] const std::string& field() const { return m_field; }
     [[nodiscard]] const std::string& value() const { return m_value; }
 
-private:
+  private:
     std::string m_file;
     std::string m_field;
     std::string m_value;

@@ -11,14 +11,16 @@
 namespace odibr {
 
 struct Film {
-    Image rgb;                   // linear RGB; 0 in holes
-    Image depth;                 // planar depth (distance for equirectangular views); 0 in holes
-    Image weight;                // sum of blending weights
+    Image rgb;     // linear RGB; 0 in holes
+    Image depth;   // planar depth (distance for equirectangular views); 0 in holes
+    Image weight;  // sum of blending weights
     std::vector<std::uint8_t> holes;  // 1 where nothing was kept
 
     Film() = default;
     Film(int width, int height)
-        : rgb(width, height, 3), depth(width, height, 1), weight(width, height, 1),
+        : rgb(width, height, 3),
+          depth(width, height, 1),
+          weight(width, height, 1),
           holes(std::size_t(width) * height, 0) {}
 
     [[nodiscard]] int width() const { return rgb.width; }

@@ -23,11 +23,11 @@ enum class Rounding { Nearest, Four, Hybrid };
 [[nodiscard]] const char* roundingName(Rounding rounding);
 
 class ForwardWarper final : public Renderer {
-public:
+  public:
     ForwardWarper(const LightField& light_field, BlendSettings blend, Rounding rounding);
     [[nodiscard]] Film render(const Camera& view) const override;
 
-private:
+  private:
     const LightField& m_light_field;
     std::vector<Camera> m_cameras;
     BlendSettings m_blend;

@@ -14,7 +14,11 @@ using Mat3f = Eigen::Matrix3f;
 using Mat4d = Eigen::Matrix4d;
 
 constexpr double kPi = 3.14159265358979323846;
-inline double degrees(double radians) { return radians * 180.0 / kPi; }
-inline double radians(double degrees) { return degrees * kPi / 180.0; }
+inline double degrees(double radians) {
+    return radians * 180.0 / kPi;
+}
+inline double radians(double degrees) {
+    return degrees * kPi / 180.0;
+}
 
 }  // namespace odibr

@@ -40,7 +40,7 @@ struct RayStats {
 };
 
 class RayRenderer final : public Renderer {
-public:
+  public:
     RayRenderer(const LightField& light_field, RaySettings settings);
     ~RayRenderer() override;
 
@@ -53,7 +53,7 @@ public:
     void prepare(const std::vector<Camera>& views) const;
     [[nodiscard]] RayStats stats() const;
 
-private:
+  private:
     struct Impl;
     std::unique_ptr<Impl> m_impl;
 };

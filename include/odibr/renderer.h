@@ -15,7 +15,7 @@ struct BlendSettings {
 };
 
 class Renderer {
-public:
+  public:
     virtual ~Renderer() = default;
     [[nodiscard]] virtual Film render(const Camera& view) const = 0;
 };

@@ -26,8 +26,8 @@ struct SurfelSettings {
 struct SurfelSet {
     // Per surfel, (x, y, z, radius) relative to `origin` and a unit normal; the layouts are
     // those of Embree's point buffers, padded at the end as Embree requires for shared buffers.
-    std::vector<float> centres;   // 4 floats per surfel
-    std::vector<float> normals;   // 3 floats per surfel
+    std::vector<float> centres;         // 4 floats per surfel
+    std::vector<float> normals;         // 3 floats per surfel
     std::vector<std::uint32_t> pixels;  // the pixel index (y * width + x) of each surfel
     // Per pixel of the view: 1 where a depth edge touches the pixel (some 8-neighbour is
     // missing or on another surface). Such pixels' colours mix both sides of the edge.

@@ -95,7 +95,9 @@ std::vector<int> camerasWithinWindow(const ViewCone& cone, const std::vector<Cam
     return active;
 }
 
-double baseRadiusFactor(Falloff falloff) { return falloff == Falloff::Gaussian ? 4.5 : 3.2; }
+double baseRadiusFactor(Falloff falloff) {
+    return falloff == Falloff::Gaussian ? 4.5 : 3.2;
+}
 
 RadiusChoice chooseAutoRadius(const std::vector<Camera>& inputs, const std::vector<Camera>& views,
                               Falloff falloff, int samples_per_axis) {

@@ -45,7 +45,8 @@ Vec3d Camera::directionCamera(const Vec2d& px) const {
 std::optional<Vec2d> Camera::projectCamera(const Vec3d& p) const {
     if (projection == Projection::Perspective) {
         if (!(p.z() > 0)) return std::nullopt;
-        const Vec2d d = distortion.distort({p.x() / p.z(), p.y() / p.z()});
+        const Vec2d n(p.x() / p.z(), p.y() / p.z());
+        const Vec2d d = distortion.isZero() ? n : distortion.distort(n);
         return Vec2d{fx * d.x() + cx, fy * d.y() + cy};
     }
     const double horizontal = std::hypot(p.x(), p.z());

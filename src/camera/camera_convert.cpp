@@ -16,7 +16,9 @@ Mat3d mpegFromOpenCvAxes() {
 }
 
 // Columns: the OpenCV camera axes (right, down, forward) in OpenGL camera axes.
-Mat3d openGlFromOpenCvAxes() { return Eigen::Vector3d(1, -1, -1).asDiagonal(); }
+Mat3d openGlFromOpenCvAxes() {
+    return Eigen::Vector3d(1, -1, -1).asDiagonal();
+}
 
 }  // namespace
 

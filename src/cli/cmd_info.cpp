@@ -18,8 +18,8 @@ Subcommand addInfo(CLI::App& app) {
                 const LightField lf = loadLightField(*dir);
                 std::printf("%s: %zu cameras\n", lf.dir.string().c_str(), lf.views.size());
                 std::printf("%-16s %-15s %-11s %-28s %-24s %-15s %-15s %s\n", "name", "projection",
-                            "resolution", "position (m)", "yaw pitch roll (deg)",
-                            "declared depth", "observed depth", "invalid");
+                            "resolution", "position (m)", "yaw pitch roll (deg)", "declared depth",
+                            "observed depth", "invalid");
                 for (const View& v : lf.views) {
                     const Camera& c = v.camera();
                     float lo = std::numeric_limits<float>::infinity(), hi = 0;

@@ -12,10 +12,14 @@
 
 #include "commands.h"
 #include "odibr/atomic_file.h"
+#include "odibr/disk_pattern.h"
 #include "odibr/error.h"
 #include "odibr/forward_warper.h"
-#include "odibr/ray_renderer.h"
+#include "odibr/image_io.h"
+#include "odibr/inpaint.h"
 #include "odibr/lightfield.h"
+#include "odibr/preprocess.h"
+#include "odibr/ray_renderer.h"
 #include "options.h"
 
 namespace odibr::cli {
@@ -32,7 +36,19 @@ struct RenderArgs {
     int threads = 0;
     std::string max_memory;
     int edge_samples = 3;
+    std::string inpaint = "none", debug;
+    bool fix_edges = false;
 };
+
+// --debug NAME,...: the diagnostic images to write beside each view; true for disk-pattern.
+bool parseDebug(const std::string& text) {
+    bool disk_pattern = false;
+    for (const std::string& name : splitList(text)) {
+        if (name != "disk-pattern") throw Error("", "--debug", name, "expected disk-pattern");
+        disk_pattern = true;
+    }
+    return disk_pattern;
+}
 
 // "512M", "8G", "1.5G" or plain bytes → bytes; "" → 0 (the default budget).
 std::size_t parseBytes(const std::string& text) {
@@ -45,7 +61,7 @@ std::size_t parseBytes(const std::string& text) {
         used = 0;
     }
     const std::string unit = text.substr(used);
-    const double scale = unit.empty() ? 1.0
+    const double scale = unit.empty()  ? 1.0
                          : unit == "K" ? 1024.0
                          : unit == "M" ? 1024.0 * 1024
                          : unit == "G" ? 1024.0 * 1024 * 1024
@@ -94,6 +110,8 @@ int runRender(const RenderArgs& args) {
     blend.zband = args.zband;
     const Rounding rounding = parseRounding(args.rounding);
     const double fixed_radius = parseRadius(args.radius);
+    const Inpaint inpaint = parseInpaint(args.inpaint);
+    const bool disk_pattern = parseDebug(args.debug);
 
     // Everything that can fail on bad input happens before OUT is touched.
     if (fs::exists(args.out) && !fs::is_directory(args.out)) {
@@ -102,7 +120,9 @@ int runRender(const RenderArgs& args) {
     const auto start = std::chrono::steady_clock::now();
     std::vector<CameraEntry> views =
         selectViews(args.views, readCameraList(args.views), splitList(args.only));
-    const LightField lf = loadLightField(args.light_field, splitList(args.inputs));
+    LightField lf = loadLightField(args.light_field, splitList(args.inputs));
+    EdgeFixStats edges;
+    if (args.fix_edges) edges = fixDepthEdges(lf);
     std::vector<Camera> view_cameras;
     for (const auto& v : views) view_cameras.push_back(v.camera);
     RadiusChoice radius;
@@ -128,8 +148,13 @@ int runRender(const RenderArgs& args) {
     }
     const double setup_seconds = secondsSince(start);
     std::printf("%zu inputs, %zu views, method %s, %s fall-off, radius %.4f m%s, setup %.3f s\n",
-                lf.views.size(), views.size(), args.method.c_str(), falloffName(blend.window.falloff),
-                radius.radius, fixed_radius > 0 ? "" : " (auto)", setup_seconds);
+                lf.views.size(), views.size(), args.method.c_str(),
+                falloffName(blend.window.falloff), radius.radius, fixed_radius > 0 ? "" : " (auto)",
+                setup_seconds);
+    if (args.fix_edges) {
+        std::printf("fixed edges: %zu of %zu edge pixels recoloured\n", edges.fixed(),
+                    edges.edge_pixels);
+    }
 
     const fs::path out(args.out);
     fs::create_directories(out);
@@ -138,14 +163,23 @@ int runRender(const RenderArgs& args) {
     written.content_name = "odibr render of " + lf.content_name;
     for (CameraEntry entry : views) {
         const auto view_start = std::chrono::steady_clock::now();
-        const Film film = renderer->render(entry.camera);
+        Film film = renderer->render(entry.camera);
         const double seconds = secondsSince(view_start);
+        // Filling leaves the hole mask as rendered, so holes and psnr_valid stay the renderer's.
+        const std::size_t filled = inpaint == Inpaint::Depth ? fillHoles(film) : 0;
         writeFilm(out, entry.camera.name, film);
+        if (disk_pattern) {
+            writeImageFile(out / (entry.camera.name + "_disks.png"),
+                           diskPattern(entry.camera, lf.cameras(), blend.window),
+                           SampleType::Uint8);
+        }
         std::printf("  %-28s %7.3f s  holes %6.3f %%\n", entry.camera.name.c_str(), seconds,
                     100.0 * film.holeFraction());
         std::fflush(stdout);
-        report_views.push_back(
-            {{"name", entry.camera.name}, {"seconds", seconds}, {"hole_fraction", film.holeFraction()}});
+        report_views.push_back({{"name", entry.camera.name},
+                                {"seconds", seconds},
+                                {"hole_fraction", film.holeFraction()}});
+        if (inpaint != Inpaint::None) report_views.back()["filled_pixels"] = filled;
         const FilmFiles files = filmFilesOf(entry.camera.name);
         entry.color_file = files.color;
         entry.depth_file = files.depth;
@@ -161,7 +195,15 @@ int runRender(const RenderArgs& args) {
                              {"zband", blend.zband},
                              {"rounding", roundingName(rounding)},
                              {"inputs", lf.views.size()},
+                             {"inpaint", inpaintName(inpaint)},
+                             {"fix_edges", args.fix_edges},
+                             {"debug", splitList(args.debug)},
                              {"views", report_views}};
+    if (args.fix_edges) {
+        report["edge_fix"] = {{"edge_pixels", edges.edge_pixels},
+                              {"foreground_fixed", edges.foreground_fixed},
+                              {"background_fixed", edges.background_fixed}};
+    }
     if (ray) {
         const RayStats stats = ray->stats();
         report["ray"] = {{"scene_builds", stats.scene_builds},
@@ -200,6 +242,13 @@ Subcommand addRender(CLI::App& app) {
         ->check(CLI::Range(1, 8));
     sub->add_option("--max-memory", args->max_memory,
                     "Budget for surfel scenes, e.g. 8G (default: half the machine's memory)");
+    sub->add_option("--inpaint", args->inpaint,
+                    "Fill holes: none | depth (push-pull from the background side)")
+        ->capture_default_str();
+    sub->add_flag("--fix-edges", args->fix_edges,
+                  "Recolour input pixels whose colour belongs across a depth edge");
+    sub->add_option("--debug", args->debug,
+                    "Diagnostic images per view: disk-pattern (<Name>_disks.png)");
     sub->add_option("--threads", args->threads, "Worker threads (0 = all cores)")
         ->capture_default_str();
     return {sub, [args]() { return runRender(*args); }};

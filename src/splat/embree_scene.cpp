@@ -27,7 +27,9 @@ EmbreeDevice::EmbreeDevice() {
     rtcSetDeviceMemoryMonitorFunction(m_device, &EmbreeDevice::monitor, this);
 }
 
-EmbreeDevice::~EmbreeDevice() { rtcReleaseDevice(m_device); }
+EmbreeDevice::~EmbreeDevice() {
+    rtcReleaseDevice(m_device);
+}
 
 bool EmbreeDevice::monitor(void* user, std::ptrdiff_t bytes, bool) {
     static_cast<EmbreeDevice*>(user)->m_bytes.fetch_add(bytes);
@@ -38,7 +40,8 @@ SurfelScene::SurfelScene(const EmbreeDevice& device, SurfelSet surfels)
     : m_surfels(std::move(surfels)) {
     const std::ptrdiff_t before = device.bytesInUse();
     m_scene = rtcNewScene(device.handle());
-    const RTCGeometry geometry = rtcNewGeometry(device.handle(), RTC_GEOMETRY_TYPE_ORIENTED_DISC_POINT);
+    const RTCGeometry geometry =
+        rtcNewGeometry(device.handle(), RTC_GEOMETRY_TYPE_ORIENTED_DISC_POINT);
     const std::size_t n = m_surfels.size();
     rtcSetSharedGeometryBuffer(geometry, RTC_BUFFER_TYPE_VERTEX, 0, RTC_FORMAT_FLOAT4,
                                m_surfels.centres.data(), 0, 4 * sizeof(float), n);

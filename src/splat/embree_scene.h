@@ -13,7 +13,7 @@
 namespace odibr {
 
 class EmbreeDevice {
-public:
+  public:
     EmbreeDevice();
     ~EmbreeDevice();
     EmbreeDevice(const EmbreeDevice&) = delete;
@@ -23,14 +23,14 @@ public:
     // Bytes Embree holds right now on this device (BVHs and its own buffers).
     [[nodiscard]] std::ptrdiff_t bytesInUse() const { return m_bytes.load(); }
 
-private:
+  private:
     static bool monitor(void* user, std::ptrdiff_t bytes, bool post);
     RTCDevice m_device = nullptr;
     std::atomic<std::ptrdiff_t> m_bytes{0};
 };
 
 class SurfelScene {
-public:
+  public:
     SurfelScene(const EmbreeDevice& device, SurfelSet surfels);
     ~SurfelScene();
     SurfelScene(const SurfelScene&) = delete;
@@ -64,7 +64,7 @@ public:
         return true;
     }
 
-private:
+  private:
     SurfelSet m_surfels;
     RTCScene m_scene = nullptr;
     std::size_t m_bvh_bytes = 0;

@@ -14,8 +14,8 @@ namespace odibr {
 
 std::size_t defaultMemoryBudget() {
     const long pages = ::sysconf(_SC_PHYS_PAGES), page = ::sysconf(_SC_PAGE_SIZE);
-    const std::size_t physical = pages > 0 && page > 0 ? std::size_t(pages) * std::size_t(page)
-                                                       : std::size_t(8) << 30;
+    const std::size_t physical =
+        pages > 0 && page > 0 ? std::size_t(pages) * std::size_t(page) : std::size_t(8) << 30;
     return physical / 2;
 }
 
@@ -23,9 +23,6 @@ namespace {
 
 // Relative blending weight of a colour sampled wholly from pixels that touch a depth edge.
 constexpr double kEdgeColourWeight = 0.1;
-
-// A camera whose pixels cover k times the view pixel's area on the surface weighs k^-2.
-constexpr double kResolutionPower = 4.0;
 
 // Grazing angles beyond ≈ 80° count as 80° when comparing footprints, as for surfel radii.
 constexpr double kMinCosine = 0.17;
@@ -154,8 +151,8 @@ bool sampleOnSurface(const View& view, const std::vector<std::uint8_t>& edge_pix
     out.confidence = bilinear_total > 0 ? float(clean / bilinear_total) : 0.0f;
     const auto negligible = [](double weight) { return weight < 1e-6; };
     out.complete = (on[1][1] || negligible((1 - ax) * (1 - ay))) &&
-                   (on[1][2] || negligible(ax * (1 - ay))) && (on[2][1] || negligible((1 - ax) * ay)) &&
-                   (on[2][2] || negligible(ax * ay));
+                   (on[1][2] || negligible(ax * (1 - ay))) &&
+                   (on[2][1] || negligible((1 - ax) * ay)) && (on[2][2] || negligible(ax * ay));
     return true;
 }
 
@@ -186,13 +183,15 @@ struct RayRenderer::Impl {
     // Everything one view's tiles share.
     struct ViewContext {
         const Camera& view;
-        std::vector<int> candidates;  // cameras the view can activate
+        std::vector<int> candidates;                             // cameras the view can activate
         std::vector<std::shared_ptr<const SurfelScene>> scenes;  // aligned with candidates
-        Vec3f origin_f;               // the view centre, rebased
+        Vec3f origin_f;                                          // the view centre, rebased
     };
 
     ViewContext begin(const Camera& view) const {
-        ViewContext ctx{view, camerasWithinWindow(viewCone(view), cameras, settings.blend.window.radius), {},
+        ViewContext ctx{view,
+                        camerasWithinWindow(viewCone(view), cameras, settings.blend.window.radius),
+                        {},
                         (view.C - origin).cast<float>()};
         ctx.scenes = cache.acquire(ctx.candidates);
         return ctx;
@@ -224,8 +223,8 @@ struct RayRenderer::Impl {
     // window, heaviest first) and their first hits within the z-band of the nearest. Later
     // cameras only search up to that band, which Embree uses to cull. With `own_hits` an active
     // camera also keeps a farther first hit when its own image sees past the nearest hit.
-    void traceRay(const ViewContext& ctx, const std::vector<int>& slots, const Vec2d& px,
-                  Vec3d& d, std::vector<CameraHit>& hits, bool own_hits = false) const {
+    void traceRay(const ViewContext& ctx, const std::vector<int>& slots, const Vec2d& px, Vec3d& d,
+                  std::vector<CameraHit>& hits, bool own_hits = false) const {
         thread_local std::vector<ActiveCamera> active;
         d = ctx.view.rayDirection(px);
         const Vec3f df = d.cast<float>();
@@ -264,8 +263,10 @@ struct RayRenderer::Impl {
         const Vec3d nearest = ctx.view.C + double(t_min) * d;
         hits.erase(std::remove_if(hits.begin(), hits.end(),
                                   [&](const CameraHit& h) {
-                                      if (withinZBand(h.t, t_min, settings.blend.zband)) return false;
-                                      return !own_hits || !seesPast(ctx.candidates[h.slot], nearest);
+                                      if (withinZBand(h.t, t_min, settings.blend.zband))
+                                          return false;
+                                      return !own_hits ||
+                                             !seesPast(ctx.candidates[h.slot], nearest);
                                   }),
                    hits.end());
     }
@@ -285,7 +286,8 @@ struct RayRenderer::Impl {
     // surface; the surfel's own pixel when the neighbourhood disagrees.
     // The colour weight of a hit relative to its disk weight: colours mixed across a depth
     // edge yield to clean ones of other cameras, and cameras that sample the surface more
-    // coarsely than the view (dissertation §4.5, detail) yield to finer ones.
+    // coarsely than the view (dissertation §4.5, detail) yield to finer ones: a camera whose
+    // pixels cover k times the view pixel's area on the surface weighs k^-2.
     double colourFactor(const ViewContext& ctx, const CameraHit& hit, const Vec3d& d,
                         double pixel_angle, float confidence) const {
         const SurfelSet& surfels = ctx.scenes[hit.slot]->surfels();
@@ -293,8 +295,8 @@ struct RayRenderer::Impl {
             std::max(kMinCosine, std::abs(double(surfels.normal(hit.surfel).dot(d.cast<float>()))));
         const double view_footprint = 0.5 * hit.t * pixel_angle / cos_view;
         const double ratio = std::min(1.0, view_footprint / surfels.radius(hit.surfel));
-        return (kEdgeColourWeight + (1 - kEdgeColourWeight) * confidence) *
-               std::pow(ratio, kResolutionPower);
+        const double area_ratio = ratio * ratio;
+        return (kEdgeColourWeight + (1 - kEdgeColourWeight) * confidence) * area_ratio * area_ratio;
     }
 
     // Colour of camera `slot` at a hit, and the hit moved onto that camera's depth map: the
@@ -311,30 +313,21 @@ struct RayRenderer::Impl {
         const Vec3d plane_normal = cam.R_wc.transpose() * surfels.normal(hit.surfel).cast<double>();
         // The ray in the input camera's frame: o + t·dir.
         const Vec3d o = cam.toCamera(ctx.view.C), dir = cam.R_wc.transpose() * d;
+        // Colour where the disc was hit blends best across cameras (measured); depth moves on
+        // to the depth map, one step along the ray (exact on planes and at the camera's own
+        // pixel centres, within 1e-4 on curved surfaces).
         SurfaceSample sample;
-        bool sampled = false;
-        double t = hit.t;
-        for (int iteration = 0; iteration < 2; ++iteration) {
-            const auto px = cam.projectCamera(o + t * dir);
-            if (!px || !sampleOnSurface(input, surfels.edge_pixels, *px, plane_point, plane_normal,
-                                        settings.surfels.edge_threshold, sample)) {
-                break;
-            }
-            // Colour where the disc was hit blends best across cameras (measured); depth moves
-            // on to the depth map.
-            if (!sampled) std::copy(sample.rgb, sample.rgb + 3, rgb);
-            sampled = true;
+        const auto px = cam.projectCamera(o + double(hit.t) * dir);
+        if (px && sampleOnSurface(input, surfels.edge_pixels, *px, plane_point, plane_normal,
+                                  settings.surfels.edge_threshold, sample)) {
+            std::copy(sample.rgb, sample.rgb + 3, rgb);
             // Beside a missing neighbour the depth would be extrapolated: the disc is better.
-            if (!sample.complete) break;
-            const double refined = alongRayAtDepth(cam, o, dir, sample.depth);
+            const double refined =
+                sample.complete ? alongRayAtDepth(cam, o, dir, sample.depth) : double(hit.t);
             // A refinement that leaves the surfel's neighbourhood is not trusted.
-            if (!(std::abs(refined - hit.t) <= settings.surfels.edge_threshold * hit.t)) break;
-            const bool converged = std::abs(refined - t) <= 1e-7 * t;
-            t = refined;
-            if (converged) break;
-        }
-        if (sampled) {
-            hit.t = float(t);
+            if (std::abs(refined - hit.t) <= settings.surfels.edge_threshold * hit.t) {
+                hit.t = float(refined);
+            }
             return sample.confidence;
         }
         const std::uint32_t own_pixel = surfels.pixels[hit.surfel];
@@ -344,7 +337,8 @@ struct RayRenderer::Impl {
     }
 
     // The t at which o + t·dir (camera frame) has the given depth-map value.
-    static double alongRayAtDepth(const Camera& cam, const Vec3d& o, const Vec3d& dir, double depth) {
+    static double alongRayAtDepth(const Camera& cam, const Vec3d& o, const Vec3d& dir,
+                                  double depth) {
         if (cam.projection == Projection::Perspective) {
             return std::abs(dir.z()) < 1e-12 ? std::numeric_limits<double>::quiet_NaN()
                                              : (depth - o.z()) / dir.z();
@@ -381,7 +375,8 @@ Film RayRenderer::render(const Camera& view) const {
         for (CameraHit& h : hits) {
             float rgb[3];
             const float confidence = impl.sampleHit(ctx, h, d, rgb);
-            const double cw = double(h.weight) * impl.colourFactor(ctx, h, d, pixel_angle, confidence);
+            const double cw =
+                double(h.weight) * impl.colourFactor(ctx, h, d, pixel_angle, confidence);
             for (int k = 0; k < 3; ++k) sum[k] += cw * rgb[k];
             colour_sum += cw;
             t_sum += double(h.weight) * h.t;
@@ -422,7 +417,9 @@ Film RayRenderer::render(const Camera& view) const {
         int samples = 0;
         for (int j = 0; j < n; ++j) {
             for (int i = 0; i < n; ++i) {
-                if (!shade(slots, {x + (i + 0.5) / n, y + (j + 0.5) / n}, angle, rgb, &depth, &weight, true)) continue;
+                if (!shade(slots, {x + (i + 0.5) / n, y + (j + 0.5) / n}, angle, rgb, &depth,
+                           &weight, true))
+                    continue;
                 for (int k = 0; k < 3; ++k) sum[k] += rgb[k];
                 ++samples;
             }

@@ -49,7 +49,8 @@ bool SceneCache::fits(const std::vector<int>& cameras) const {
 
 void SceneCache::evictFor(std::size_t needed, const std::vector<int>& keep) {
     // Oldest first, never a scene the current request needs.
-    for (auto it = m_recent.end(); it != m_recent.begin() && m_stats.bytes_resident + needed > m_budget;) {
+    for (auto it = m_recent.end();
+         it != m_recent.begin() && m_stats.bytes_resident + needed > m_budget;) {
         --it;
         const int camera = *it;
         if (std::find(keep.begin(), keep.end(), camera) != keep.end()) continue;
@@ -60,7 +61,8 @@ void SceneCache::evictFor(std::size_t needed, const std::vector<int>& keep) {
     }
 }
 
-std::vector<std::shared_ptr<const SurfelScene>> SceneCache::acquire(const std::vector<int>& cameras) {
+std::vector<std::shared_ptr<const SurfelScene>> SceneCache::acquire(
+    const std::vector<int>& cameras) {
     const std::lock_guard<std::mutex> lock(m_mutex);
     const std::size_t needed_total = bytesNeeded(cameras);
     std::size_t missing = 0;

@@ -15,7 +15,7 @@
 namespace odibr {
 
 class SceneCache {
-public:
+  public:
     SceneCache(const LightField& light_field, const Vec3d& origin, SurfelSettings settings,
                std::size_t budget_bytes);
 
@@ -33,15 +33,15 @@ public:
     struct Stats {
         std::size_t builds = 0;
         std::size_t evictions = 0;
-        std::size_t surfels = 0;       // in the scenes built so far
-        std::size_t bytes_built = 0;   // their total size
+        std::size_t surfels = 0;      // in the scenes built so far
+        std::size_t bytes_built = 0;  // their total size
         std::size_t bytes_resident = 0;
         std::size_t bytes_peak = 0;
         double build_seconds = 0;
     };
     [[nodiscard]] Stats stats() const;
 
-private:
+  private:
     void evictFor(std::size_t needed, const std::vector<int>& keep);
     [[nodiscard]] std::size_t bytesNeeded(const std::vector<int>& cameras) const;
 

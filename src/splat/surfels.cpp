@@ -13,7 +13,7 @@ namespace {
 
 // Camera-frame geometry of one view, evaluated once per pixel and per pixel corner.
 class ViewGeometry {
-public:
+  public:
     explicit ViewGeometry(const View& view)
         : m_cam(view.camera()), m_depth(view.depth), m_w(m_cam.width), m_h(m_cam.height) {}
 
@@ -29,10 +29,13 @@ public:
     }
 
     // Tangent along one image axis from the neighbours on the same surface, if any.
-    [[nodiscard]] std::optional<Vec3d> tangent(int x, int y, int dx, int dy, float threshold) const {
+    [[nodiscard]] std::optional<Vec3d> tangent(int x, int y, int dx, int dy,
+                                               float threshold) const {
         const float z = depth(x, y);
-        const bool after = valid(x + dx, y + dy) && sameSurface(z, depth(x + dx, y + dy), threshold);
-        const bool before = valid(x - dx, y - dy) && sameSurface(z, depth(x - dx, y - dy), threshold);
+        const bool after =
+            valid(x + dx, y + dy) && sameSurface(z, depth(x + dx, y + dy), threshold);
+        const bool before =
+            valid(x - dx, y - dy) && sameSurface(z, depth(x - dx, y - dy), threshold);
         if (after && before) return point(x + dx, y + dy) - point(x - dx, y - dy);
         if (after) return point(x + dx, y + dy) - point(x, y);
         if (before) return point(x, y) - point(x - dx, y - dy);
@@ -73,7 +76,7 @@ public:
         }
     }
 
-private:
+  private:
     const Camera& m_cam;
     const Image& m_depth;
     int m_w, m_h;
@@ -141,10 +144,9 @@ SurfelSet buildSurfels(const View& view, const Vec3d& origin, const SurfelSettin
                 if (cross.squaredNorm() > 0) normal = cross.normalized();
                 if (normal.dot(facing) < 0) normal = -normal;
             }
-            const Vec3d corners[4] = {geometry.cornerDirection(x, y),
-                                      geometry.cornerDirection(x + 1, y),
-                                      geometry.cornerDirection(x, y + 1),
-                                      geometry.cornerDirection(x + 1, y + 1)};
+            const Vec3d corners[4] = {
+                geometry.cornerDirection(x, y), geometry.cornerDirection(x + 1, y),
+                geometry.cornerDirection(x, y + 1), geometry.cornerDirection(x + 1, y + 1)};
             const auto fronto = footprintCorners(p, facing, corners);
             const double cap = settings.max_stretch * (fronto ? circumradius(p, *fronto) : 0.0);
             const auto footprint = footprintCorners(p, normal, corners);
@@ -155,14 +157,16 @@ SurfelSet buildSurfels(const View& view, const Vec3d& origin, const SurfelSettin
             // a neighbour it stops halfway (where the edge lies), before farther pixels just
             // short of their rays.
             const double fronto_radius = fronto ? circumradius(p, *fronto) : radius;
-            const int reach = int(std::ceil(radius / std::max(fronto_radius, 1e-30) * std::sqrt(0.5)));
+            const int reach =
+                int(std::ceil(radius / std::max(fronto_radius, 1e-30) * std::sqrt(0.5)));
             const double plane = p.dot(normal);
             geometry.forEachBeyondEdge(
                 x, y, reach, settings.edge_threshold, [&](const Vec3d& ray, bool adjacent) {
                     const double denom = ray.dot(normal);
                     const double s = std::abs(denom) < 1e-12 ? -1.0 : plane / denom;
                     const double share = adjacent ? 0.5 : 0.95;
-                    radius = std::min(radius, s > 0 ? share * (ray * s - p).norm() : radius * std::sqrt(0.5));
+                    radius = std::min(
+                        radius, s > 0 ? share * (ray * s - p).norm() : radius * std::sqrt(0.5));
                 });
             const Vec3d centre = R * p + C;
             const Vec3d n_world = R * normal;

@@ -22,9 +22,12 @@ Rounding parseRounding(const std::string& name) {
 
 const char* roundingName(Rounding rounding) {
     switch (rounding) {
-        case Rounding::Nearest: return "nearest";
-        case Rounding::Four: return "four";
-        case Rounding::Hybrid: return "hybrid";
+        case Rounding::Nearest:
+            return "nearest";
+        case Rounding::Four:
+            return "four";
+        case Rounding::Hybrid:
+            return "hybrid";
     }
     return "?";
 }
@@ -35,7 +38,9 @@ namespace {
 constexpr double kFixedScale = 4294967296.0;  // 2^32
 constexpr float kMaxColor = 65504.0f;         // keeps sums far from int64 overflow
 
-std::int64_t fixed(double v) { return std::int64_t(std::llround(v * kFixedScale)); }
+std::int64_t fixed(double v) {
+    return std::int64_t(std::llround(v * kFixedScale));
+}
 
 struct Accumulator {
     std::atomic<std::int64_t> w{0}, r{0}, g{0}, b{0}, z{0};
@@ -54,7 +59,8 @@ void atomicMin(std::atomic<std::uint32_t>& slot, float value) {
     std::uint32_t bits;
     std::memcpy(&bits, &value, sizeof bits);
     std::uint32_t current = slot.load(std::memory_order_relaxed);
-    while (bits < current && !slot.compare_exchange_weak(current, bits, std::memory_order_relaxed)) {
+    while (bits < current &&
+           !slot.compare_exchange_weak(current, bits, std::memory_order_relaxed)) {
     }
 }
 
@@ -78,7 +84,7 @@ constexpr double kResolutionPower = 4.0;
 enum SplatClass { kNearestClass = 0, kNeighbourClass = 1 };
 
 class Splatter {
-public:
+  public:
     Splatter(const Camera& view, Rounding rounding) : m_view(view), m_rounding(rounding) {}
 
     // Calls emit(pixel_index, splat_class, kernel_weight) for every pixel the projection at
@@ -111,7 +117,7 @@ public:
         }
     }
 
-private:
+  private:
     const Camera& m_view;
     Rounding m_rounding;
 };
@@ -125,7 +131,8 @@ ForwardWarper::ForwardWarper(const LightField& light_field, BlendSettings blend,
       m_rounding(rounding) {}
 
 Film ForwardWarper::render(const Camera& view) const {
-    const std::vector<int> active = camerasWithinWindow(viewCone(view), m_cameras, m_blend.window.radius);
+    const std::vector<int> active =
+        camerasWithinWindow(viewCone(view), m_cameras, m_blend.window.radius);
     std::vector<SourceCamera> sources;
     for (int i : active) {
         const Camera& in = m_cameras[i];

@@ -17,5 +17,9 @@ Subcommand addRender(CLI::App& app);
 Subcommand addEval(CLI::App& app);
 Subcommand addRig(CLI::App& app);
 Subcommand addSynth(CLI::App& app);
+Subcommand addLattice(CLI::App& app);
+Subcommand addCoverage(CLI::App& app);
+Subcommand addExtend(CLI::App& app);
+Subcommand addPlay(CLI::App& app);
 
 }  // namespace odibr::cli

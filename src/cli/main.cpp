@@ -31,8 +31,9 @@ int main(int argc, char** argv) {
     CLI::App app{"odibr: offline depth-image-based rendering of light fields"};
     app.require_subcommand(1);
     const std::vector<odibr::cli::Subcommand> subcommands = {
-        odibr::cli::addInfo(app), odibr::cli::addRender(app), odibr::cli::addEval(app),
-        odibr::cli::addRig(app), odibr::cli::addSynth(app)};
+        odibr::cli::addInfo(app),     odibr::cli::addRender(app), odibr::cli::addEval(app),
+        odibr::cli::addRig(app),      odibr::cli::addSynth(app),  odibr::cli::addLattice(app),
+        odibr::cli::addCoverage(app), odibr::cli::addExtend(app), odibr::cli::addPlay(app)};
     try {
         app.parse(argc, argv);
     } catch (const CLI::ParseError& e) {

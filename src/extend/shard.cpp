@@ -1,0 +1,65 @@
+// Shards of an extension job: contiguous chunks of the camera list, so that each task needs
+// the inputs of one region of the volume and loads them once.
+
+#include <charconv>
+#include <cstdlib>
+
+#include "odibr/error.h"
+#include "odibr/extend.h"
+
+namespace odibr {
+
+namespace {
+
+bool readInt(const std::string& text, int& value) {
+    const auto [end, ec] = std::from_chars(text.data(), text.data() + text.size(), value);
+    return !text.empty() && ec == std::errc() && end == text.data() + text.size();
+}
+
+std::string environment(const char* name) {
+    const char* value = std::getenv(name);
+    return value ? value : "";
+}
+
+}  // namespace
+
+Shard parseShard(const std::string& text, const std::string& field) {
+    if (text.empty()) return {};
+    Shard shard;
+    if (text == "auto") {
+        const std::string id = environment("SLURM_ARRAY_TASK_ID");
+        const std::string count = environment("SLURM_ARRAY_TASK_COUNT");
+        const std::string min = environment("SLURM_ARRAY_TASK_MIN");
+        int task = 0, first = 0;
+        if (!readInt(id, task) || !readInt(count, shard.count) ||
+            (!min.empty() && !readInt(min, first))) {
+            throw Error(
+                "", field, "auto",
+                "needs SLURM_ARRAY_TASK_ID and SLURM_ARRAY_TASK_COUNT (a job array); got '" + id +
+                    "' of '" + count + "'");
+        }
+        shard.index = task - first + 1;
+        if (shard.count < 1 || shard.index < 1 || shard.index > shard.count) {
+            throw Error("", field, "auto",
+                        "task " + id + " (first " + std::to_string(first) + ") of " + count +
+                            " is not one of the array's tasks; use --array=0-(N-1) or 1-N");
+        }
+        return shard;
+    }
+    const auto slash = text.find('/');
+    if (slash == std::string::npos || !readInt(text.substr(0, slash), shard.index) ||
+        !readInt(text.substr(slash + 1), shard.count) || shard.count < 1 || shard.index < 1 ||
+        shard.index > shard.count) {
+        throw Error("", field, text, "expected I/N with 1 <= I <= N, or auto");
+    }
+    return shard;
+}
+
+ShardRange shardRange(const Shard& shard, std::size_t cameras) {
+    const auto boundary = [&](int i) {
+        return std::size_t(cameras * std::uint64_t(i) / shard.count);
+    };
+    return {boundary(shard.index - 1), boundary(shard.index)};
+}
+
+}  // namespace odibr

@@ -1,0 +1,442 @@
+// The extension job: its output reads back as a light field; a killed run resumes to the same
+// bytes; shards and MPI ranks together equal one process; bad input changes nothing.
+
+#include <gtest/gtest.h>
+#include <signal.h>
+#include <spawn.h>
+#include <sys/wait.h>
+
+#include <fcntl.h>
+
+#include <algorithm>
+#include <chrono>
+#include <cstdlib>
+#include <filesystem>
+#include <map>
+#include <nlohmann/json.hpp>
+#include <set>
+#include <sstream>
+#include <thread>
+
+#include "odibr/coverage.h"
+#include "odibr/error.h"
+#include "odibr/extend.h"
+#include "odibr/kd_tree.h"
+#include "odibr/lightfield.h"
+#include "odibr/play.h"
+#include "odibr/rig.h"
+#include "test_support.h"
+
+extern char** environ;
+
+namespace odibr {
+namespace {
+
+namespace fs = std::filesystem;
+
+const std::string kInput = std::string(ODIBR_SOURCE_DIR) + "/data/classroom_front";
+// 54 tiny 360° views through a 20 cm cube in front of the sample rig.
+const std::string kJob =
+    "--volume box:0.2,0.2,0.2 --max-dist 0.05 --res 64x32 --radius 0.2 --quiet";
+
+std::string extendArgs(const fs::path& out, const std::string& extra = "") {
+    return "extend " + kInput + " " + kJob + " --out " + out.string() + " " + extra;
+}
+
+// Every file of a folder and its bytes.
+std::map<std::string, std::string> filesOf(const fs::path& dir, bool with_progress = true) {
+    std::map<std::string, std::string> files;
+    for (const auto& item : fs::directory_iterator(dir)) {
+        const std::string name = item.path().filename().string();
+        if (!with_progress && name.rfind("extend-done", 0) == 0) continue;
+        files[name] = test::readText(item.path());
+    }
+    return files;
+}
+
+void expectSameFiles(const std::map<std::string, std::string>& a,
+                     const std::map<std::string, std::string>& b) {
+    for (const auto& [name, bytes] : a) {
+        const auto it = b.find(name);
+        if (it == b.end()) {
+            ADD_FAILURE() << name << " is missing";
+        } else {
+            EXPECT_TRUE(it->second == bytes) << name << " differs";
+        }
+    }
+    for (const auto& [name, bytes] : b) EXPECT_TRUE(a.count(name)) << name << " is extra";
+}
+
+std::size_t doneCount(const fs::path& manifest) {
+    try {
+        return nlohmann::json::parse(test::readText(manifest)).at("done").size();
+    } catch (const std::exception&) {
+        return 0;  // not written yet
+    }
+}
+
+class Extend : public ::testing::Test {
+  protected:
+    // One uninterrupted run that every other run is compared with.
+    static void SetUpTestSuite() {
+        s_reference = new test::ScratchDir("extend-reference");
+        const auto r = test::runOdibr(extendArgs(s_reference->path()));
+        ASSERT_EQ(r.exit_code, 0) << r.err;
+    }
+    static void TearDownTestSuite() {
+        delete s_reference;
+        s_reference = nullptr;
+    }
+    static const fs::path& reference() { return s_reference->path(); }
+
+  private:
+    static test::ScratchDir* s_reference;
+};
+test::ScratchDir* Extend::s_reference = nullptr;
+
+TEST_F(Extend, WritesALightFieldOdibrReadsBack) {
+    const LightField lf = loadLightField(reference());
+    ASSERT_EQ(lf.views.size(), 54u);
+    EXPECT_EQ(lf.views[0].camera().name, "e0000");
+    EXPECT_EQ(lf.views[0].camera().projection, Projection::Equirectangular);
+    EXPECT_EQ(lf.views[0].color.width, 64);
+    std::size_t valid = 0;
+    for (const View& v : lf.views) valid += v.depth.pixelCount() - v.invalid_depth;
+    EXPECT_GT(valid, 0u);
+    const auto r = test::runOdibr("extend --merge --out " + reference().string());
+    EXPECT_EQ(r.exit_code, 0) << r.err;
+}
+
+TEST_F(Extend, KilledRunResumesToTheSameFiles) {
+    const test::ScratchDir dir("extend-killed");
+    const std::string binary = ODIBR_BINARY;
+    std::vector<std::string> words = {binary, "extend", kInput};
+    for (const std::string& w :
+         {std::string("--volume"), std::string("box:0.2,0.2,0.2"), std::string("--max-dist"),
+          std::string("0.05"), std::string("--res"), std::string("64x32"), std::string("--radius"),
+          std::string("0.2"), std::string("--quiet"), std::string("--out"), dir.path().string()}) {
+        words.push_back(w);
+    }
+    std::vector<char*> argv;
+    for (std::string& w : words) argv.push_back(w.data());
+    argv.push_back(nullptr);
+    posix_spawn_file_actions_t actions;
+    posix_spawn_file_actions_init(&actions);
+    posix_spawn_file_actions_addopen(&actions, 1, "/dev/null", O_WRONLY, 0);
+    posix_spawn_file_actions_addopen(&actions, 2, "/dev/null", O_WRONLY, 0);
+    pid_t child = 0;
+    ASSERT_EQ(posix_spawn(&child, binary.c_str(), &actions, nullptr, argv.data(), environ), 0);
+    posix_spawn_file_actions_destroy(&actions);
+
+    // Kill it hard once a few views are recorded.
+    const fs::path manifest = dir / "extend-done.json";
+    const auto deadline = std::chrono::steady_clock::now() + std::chrono::seconds(60);
+    while (doneCount(manifest) < 5 && std::chrono::steady_clock::now() < deadline) {
+        std::this_thread::sleep_for(std::chrono::milliseconds(2));
+    }
+    kill(child, SIGKILL);
+    int status = 0;
+    waitpid(child, &status, 0);
+    ASSERT_TRUE(WIFSIGNALED(status)) << "the run ended before it could be killed";
+    const std::size_t done = doneCount(manifest);
+    EXPECT_GE(done, 5u);
+    EXPECT_LT(done, 54u);
+    EXPECT_FALSE(fs::exists(dir / "cameras.json"));
+
+    const auto rerun = test::runOdibr(extendArgs(dir.path()));
+    ASSERT_EQ(rerun.exit_code, 0) << rerun.err;
+    expectSameFiles(filesOf(reference()), filesOf(dir.path()));
+}
+
+TEST_F(Extend, RerunSkipsFinishedViews) {
+    const test::ScratchDir dir("extend-rerun");
+    fs::copy(reference(), dir.path(),
+             fs::copy_options::recursive | fs::copy_options::overwrite_existing);
+    // A view whose files went missing is rendered again.
+    fs::remove(dir / "e0007_depth.exr");
+    const auto r = test::runOdibr(extendArgs(dir.path()));
+    ASSERT_EQ(r.exit_code, 0) << r.err;
+    EXPECT_NE(r.out.find("53 already done, 1 rendered"), std::string::npos) << r.out;
+    expectSameFiles(filesOf(reference()), filesOf(dir.path()));
+}
+
+TEST_F(Extend, ShardsTogetherEqualTheWholeJob) {
+    const test::ScratchDir dir("extend-shards");
+    for (const char* shard : {"1/3", "2/3"}) {
+        const auto r = test::runOdibr(extendArgs(dir.path(), std::string("--shard ") + shard));
+        ASSERT_EQ(r.exit_code, 0) << r.err;
+        EXPECT_NE(r.out.find("18 in this share"), std::string::npos) << r.out;
+    }
+    EXPECT_FALSE(fs::exists(dir / "cameras.json"));
+    const auto early = test::runOdibr("extend --merge --out " + dir.path().string());
+    EXPECT_EQ(early.exit_code, 2);
+    EXPECT_NE(early.err.find("18 of 54 views are not finished"), std::string::npos) << early.err;
+
+    // The last shard writes cameras.json; a merge afterwards rewrites the same file.
+    ::setenv("SLURM_ARRAY_TASK_ID", "3", 1);
+    ::setenv("SLURM_ARRAY_TASK_COUNT", "3", 1);
+    ::setenv("SLURM_ARRAY_TASK_MIN", "1", 1);
+    const auto last = test::runOdibr(extendArgs(dir.path(), "--shard auto"));
+    ::unsetenv("SLURM_ARRAY_TASK_ID");
+    ::unsetenv("SLURM_ARRAY_TASK_COUNT");
+    ::unsetenv("SLURM_ARRAY_TASK_MIN");
+    ASSERT_EQ(last.exit_code, 0) << last.err;
+    EXPECT_NE(last.out.find("complete"), std::string::npos) << last.out;
+    const auto merge = test::runOdibr("extend --merge --out " + dir.path().string());
+    EXPECT_EQ(merge.exit_code, 0) << merge.err;
+    EXPECT_TRUE(fs::exists(dir / "extend-done-shard-3-of-3.json"));
+    expectSameFiles(filesOf(reference(), false), filesOf(dir.path(), false));
+}
+
+TEST_F(Extend, MpiRanksEqualOneProcess) {
+    if (std::system("command -v mpirun >/dev/null 2>&1") != 0) GTEST_SKIP() << "no mpirun";
+    if (!mpiAvailable()) GTEST_SKIP() << "built without MPI";
+    const test::ScratchDir dir("extend-mpi"), log("extend-mpi-log");
+    // Open MPI refuses to start as root unless told that is intended (containers, CI).
+    const std::string mpirun =
+        "OMPI_ALLOW_RUN_AS_ROOT=1 OMPI_ALLOW_RUN_AS_ROOT_CONFIRM=1 mpirun -n 2 --oversubscribe ";
+    const std::string command = mpirun + ODIBR_BINARY + " " + extendArgs(dir.path()) + " >" +
+                                (log / "out.txt").string() + " 2>&1";
+    ASSERT_EQ(std::system(command.c_str()), 0) << test::readText(log / "out.txt");
+    EXPECT_NE(test::readText(log / "out.txt").find("views per MPI rank"), std::string::npos);
+    expectSameFiles(filesOf(reference()), filesOf(dir.path()));
+}
+
+TEST_F(Extend, RefusesAFolderOfAnotherJob) {
+    const test::ScratchDir dir("extend-other");
+    fs::copy(reference(), dir.path(),
+             fs::copy_options::recursive | fs::copy_options::overwrite_existing);
+    const auto before = filesOf(dir.path());
+    const auto r = test::runOdibr("extend " + kInput +
+                                  " --volume box:0.2,0.2,0.2 --max-dist 0.06 --res 64x32 --radius "
+                                  "0.2 --quiet --out " +
+                                  dir.path().string());
+    EXPECT_EQ(r.exit_code, 2);
+    EXPECT_NE(r.err.find("covering.max_dist"), std::string::npos) << r.err;
+    EXPECT_EQ(std::count(r.err.begin(), r.err.end(), '\n'), 1) << r.err;
+    expectSameFiles(before, filesOf(dir.path()));
+}
+
+TEST_F(Extend, PlayerRendersFromTheKNearestCameras) {
+    const test::ScratchDir dir("play");
+    const CameraList list = readCameraList(reference() / "cameras.json");
+    const Vec3d centre = rigCentre([&] {
+        std::vector<Camera> c;
+        for (const CameraEntry& e : list.cameras) c.push_back(e.camera);
+        return c;
+    }());
+    std::string trace = "X,Y,Z,Yaw,Pitch,Roll\n";
+    std::vector<Vec3d> poses;
+    for (int i = 0; i < 6; ++i) {
+        poses.push_back(centre + Vec3d(0.03 * std::sin(i), 0.02 * i - 0.05, 0.01 * i));
+        trace += std::to_string(poses.back().x()) + "," + std::to_string(poses.back().y()) + "," +
+                 std::to_string(poses.back().z()) + "," + std::to_string(30 * i - 60) + ",5,0\n";
+    }
+    test::writeText(dir / "trace.csv", trace);
+    const auto r =
+        test::runOdibr("play " + reference().string() + " --poses " + (dir / "trace.csv").string() +
+                       " --k 3 --res 32 --out " + (dir / "frames").string());
+    ASSERT_EQ(r.exit_code, 0) << r.err;
+    EXPECT_NE(r.out.find("s per frame"), std::string::npos) << r.out;
+    for (int i = 0; i < 6; ++i) {
+        EXPECT_TRUE(fs::exists(dir / "frames" / ("frame0000" + std::to_string(i) + ".png")));
+    }
+    // Each frame names the three extension cameras nearest to its pose.
+    std::vector<Vec3d> centres;
+    for (const CameraEntry& e : list.cameras) centres.push_back(e.camera.C);
+    const KdTree tree(centres);
+    std::istringstream csv(test::readText(dir / "frames" / "frames.csv"));
+    std::string line;
+    std::getline(csv, line);
+    for (int i = 0; i < 6 && std::getline(csv, line); ++i) {
+        std::set<std::string> expected;
+        for (const auto& n : tree.nearest(poses[i], 3))
+            expected.insert(list.cameras[n.index].camera.name);
+        std::stringstream fields(line);
+        std::string field;
+        for (int f = 0; f < 5; ++f) std::getline(fields, field, ',');
+        std::set<std::string> used;
+        std::stringstream names(field);
+        for (std::string n; names >> n;) used.insert(n);
+        EXPECT_EQ(used, expected) << line;
+    }
+}
+
+TEST(Play, ReadsPoseTraces) {
+    const test::ScratchDir dir("poses");
+    test::writeText(dir / "ok.csv",
+                    "X,Y,Z,Yaw,Pitch,Roll\n1,2,3,10,20,30\n\n 0.5 , 0 ,0,0,0,0\r\n");
+    const std::vector<Pose> poses = readPoseTrace(dir / "ok.csv");
+    ASSERT_EQ(poses.size(), 2u);
+    EXPECT_EQ(poses[0].position, Vec3d(1, 2, 3));
+    EXPECT_EQ(poses[0].angles.roll_deg, 30);
+    EXPECT_EQ(poses[1].position.x(), 0.5);
+    test::writeText(dir / "bad.csv", "1,2,3,4,5,6\n1,2,x,4,5,6\n");
+    try {
+        (void)readPoseTrace(dir / "bad.csv");
+        ADD_FAILURE();
+    } catch (const Error& e) {
+        EXPECT_EQ(e.field(), "line 2");
+        EXPECT_EQ(e.value(), "1,2,x,4,5,6");
+    }
+    test::writeText(dir / "empty.csv", "X,Y,Z,Yaw,Pitch,Roll\n");
+    EXPECT_THROW((void)readPoseTrace(dir / "empty.csv"), Error);
+    EXPECT_THROW((void)readPoseTrace(dir / "missing.csv"), Error);
+}
+
+TEST(Play, CubeFacesResampleAnEquirectangularView) {
+    // A view of a sphere of radius 2 around the camera, coloured by direction.
+    View erp;
+    Camera& c = erp.entry.camera;
+    c.name = "e";
+    c.projection = Projection::Equirectangular;
+    c.width = 256;
+    c.height = 128;
+    c.depth_near = 0.1;
+    c.depth_far = 10;
+    c.C = Vec3d(1, 2, 3);
+    erp.color = Image(c.width, c.height, 3);
+    erp.depth = Image(c.width, c.height, 1, 2.0f);
+    for (int y = 0; y < c.height; ++y) {
+        for (int x = 0; x < c.width; ++x) {
+            const Vec3d d = c.rayDirection({x + 0.5, y + 0.5});
+            for (int k = 0; k < 3; ++k) erp.color.at(x, y, k) = float(0.5 + 0.5 * d[k]);
+        }
+    }
+    const std::vector<View> faces = cubeFacesOf(erp);
+    ASSERT_EQ(faces.size(), 6u);
+    for (const View& f : faces) {
+        const Camera& cam = f.camera();
+        EXPECT_EQ(cam.width, 64);
+        EXPECT_EQ(cam.C, c.C);
+        for (int y = 0; y < cam.height; y += 7) {
+            for (int x = 0; x < cam.width; x += 7) {
+                const Vec3d d = cam.rayDirection({x + 0.5, y + 0.5});
+                // Planar depth of the sphere point, and its colour to within interpolation.
+                EXPECT_NEAR(f.depth.at(x, y), 2.0 * d.dot(cam.axis()), 1e-5) << cam.name;
+                for (int k = 0; k < 3; ++k) {
+                    EXPECT_NEAR(f.color.at(x, y, k), 0.5 + 0.5 * d[k], 0.02) << cam.name;
+                }
+            }
+        }
+    }
+}
+
+TEST(Coverage, GrowsWithTheRadiusAndFullAtTheCentreOfAWideRig) {
+    CameraSettings settings;
+    settings.width = settings.height = 64;
+    settings.fov_deg = 120;
+    const std::vector<Camera> rig = makeRig(parseRigSpec("icosphere:2:0.4"), settings);
+    const Volume ball = parseVolume("sphere:0.2");
+    double previous = -1;
+    for (const double radius : {0.05, 0.15, 0.3, 0.6}) {
+        const CoverageProbe probe(rig, {Falloff::Gaussian, radius}, 512);
+        EXPECT_DOUBLE_EQ(probe.seenFraction(), 1.0);
+        const CoverageReport report = measureCoverage(probe, ball, Vec3d::Zero(), 200);
+        EXPECT_GE(report.mean, previous);
+        EXPECT_LE(report.min, report.mean);
+        previous = report.mean;
+        if (radius >= 0.3) {
+            EXPECT_DOUBLE_EQ(probe.coveredFraction(Vec3d::Zero()), 1.0);
+            EXPECT_GT(report.sphere_radius, 0.0);
+            EXPECT_GT(report.cube_half_edge, 0.0);
+            EXPECT_LE(report.cube_half_edge, report.sphere_radius + report.step);
+        }
+    }
+    EXPECT_LT(CoverageProbe(rig, {Falloff::Gaussian, 0.05}, 512).coveredFraction(Vec3d::Zero()),
+              1.0);
+}
+
+TEST(Coverage, CliWritesOneCsvLinePerPosition) {
+    const test::ScratchDir dir("coverage");
+    const auto r = test::runOdibr(
+        "coverage icosphere:2:0.4 --fov 120 --volume box:0.3,0.3,0.2 "
+        "--samples 50 --directions 256 --radius 0.3 --csv " +
+        (dir / "coverage.csv").string());
+    ASSERT_EQ(r.exit_code, 0) << r.err;
+    EXPECT_NE(r.out.find("full coverage around the rig centre: sphere of radius"),
+              std::string::npos)
+        << r.out;
+    const std::string csv = test::readText(dir / "coverage.csv");
+    EXPECT_EQ(std::count(csv.begin(), csv.end(), '\n'), 51);
+    EXPECT_EQ(csv.rfind("x,y,z,covered\n", 0), 0u);
+    const auto light_field =
+        test::runOdibr("coverage " + kInput + " --volume sphere:0.1 --samples 20");
+    EXPECT_EQ(light_field.exit_code, 0) << light_field.err;
+    const auto bad = test::runOdibr("coverage notarig:1 --volume sphere:0.1");
+    EXPECT_EQ(bad.exit_code, 2);
+}
+
+TEST(ExtendCli, CubemapFacesAreSixNamedPerspectiveCameras) {
+    const test::ScratchDir dir("extend-cubemap");
+    const auto r =
+        test::runOdibr("extend " + kInput +
+                       " --volume sphere:0.05 --max-dist 0.1 --projection cubemap --res 16 "
+                       "--radius 0.2 --quiet --out " +
+                       dir.path().string());
+    ASSERT_EQ(r.exit_code, 0) << r.err;
+    const LightField lf = loadLightField(dir.path());
+    ASSERT_EQ(lf.views.size() % 6, 0u);
+    const char* suffixes[6] = {"_f", "_b", "_l", "_r", "_u", "_d"};
+    const Vec3d axes[6] = {Vec3d::UnitX(),  -Vec3d::UnitX(), Vec3d::UnitY(),
+                           -Vec3d::UnitY(), Vec3d::UnitZ(),  -Vec3d::UnitZ()};
+    for (int f = 0; f < 6; ++f) {
+        const Camera& c = lf.views[f].camera();
+        EXPECT_EQ(c.name, std::string("e0000") + suffixes[f]);
+        EXPECT_EQ(c.projection, Projection::Perspective);
+        EXPECT_NEAR(c.fx, 8.0, 1e-9);
+        EXPECT_LT((c.axis() - axes[f]).norm(), 1e-12) << c.name;
+        EXPECT_EQ(c.C, lf.views[0].camera().C);
+    }
+}
+
+TEST(ExtendCli, BadInputWritesNothing) {
+    const test::ScratchDir dir("extend-bad");
+    const fs::path out = dir / "out";
+    for (const std::string& args :
+         {"extend " + kInput + " --volume box:1,1 --max-dist 0.1 --out " + out.string(),
+          "extend " + dir.path().string() + "/nothing --volume box:1,1,1 --max-dist 0.1 --out " +
+              out.string(),
+          "extend " + kInput + " --volume box:1,1,1 --max-dist 0.1 --shard 4/3 --out " +
+              out.string(),
+          "extend " + kInput + " --volume box:1,1,1 --max-dist 0.1 --shard auto --out " +
+              out.string(),
+          "extend " + kInput +
+              " --volume box:1,1,1 --max-dist 0.1 --res 64x32 --projection cubemap --out " +
+              out.string(),
+          "extend " + kInput + " --max-dist 0.1 --out " + out.string(),
+          "extend --merge --out " + out.string()}) {
+        const auto r = test::runOdibr(args);
+        EXPECT_EQ(r.exit_code, 2) << args << "\n" << r.err;
+        EXPECT_EQ(std::count(r.err.begin(), r.err.end(), '\n'), 1) << r.err;
+        EXPECT_FALSE(fs::exists(out)) << args;
+    }
+}
+
+TEST(Shard, SplitsIntoContiguousChunks) {
+    std::size_t next = 0;
+    for (int i = 1; i <= 7; ++i) {
+        const ShardRange r = shardRange(parseShard(std::to_string(i) + "/7"), 100);
+        EXPECT_EQ(r.first, next);
+        EXPECT_GE(r.last - r.first, 14u);
+        EXPECT_LE(r.last - r.first, 15u);
+        next = r.last;
+    }
+    EXPECT_EQ(next, 100u);
+    EXPECT_TRUE(parseShard("").whole());
+    ::setenv("SLURM_ARRAY_TASK_ID", "4", 1);
+    ::setenv("SLURM_ARRAY_TASK_COUNT", "5", 1);
+    const Shard s = parseShard("auto");
+    EXPECT_EQ(s.index, 5);
+    EXPECT_EQ(s.count, 5);
+    ::setenv("SLURM_ARRAY_TASK_ID", "5", 1);
+    EXPECT_THROW((void)parseShard("auto"), Error);
+    ::unsetenv("SLURM_ARRAY_TASK_ID");
+    ::unsetenv("SLURM_ARRAY_TASK_COUNT");
+    for (const char* bad : {"0/3", "4/3", "1/0", "a/b", "1", "1/3/4"}) {
+        EXPECT_THROW((void)parseShard(bad), Error) << bad;
+    }
+}
+
+}  // namespace
+}  // namespace odibr

@@ -377,7 +377,7 @@ TEST(ExtendCli, CubemapFacesAreSixNamedPerspectiveCameras) {
     ASSERT_EQ(r.exit_code, 0) << r.err;
     const LightField lf = loadLightField(dir.path());
     ASSERT_EQ(lf.views.size() % 6, 0u);
-    const char* suffixes[6] = {"_f", "_b", "_l", "_r", "_u", "_d"};
+    const char* suffixes[6] = {"_px", "_nx", "_py", "_ny", "_pz", "_nz"};
     const Vec3d axes[6] = {Vec3d::UnitX(),  -Vec3d::UnitX(), Vec3d::UnitY(),
                            -Vec3d::UnitY(), Vec3d::UnitZ(),  -Vec3d::UnitZ()};
     for (int f = 0; f < 6; ++f) {

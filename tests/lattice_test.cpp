@@ -92,11 +92,9 @@ TEST(Covering, EveryPointOfTheVolumeHasKCamerasWithinMaxDist) {
                                   {"box:0.35,1.3,0.55", 0.07, 1}, {"sphere:0.5", 0.09, 1},
                                   {"cylinder:0.6,0.15", 0.07, 1}, {"cylinder:0.12,1.2", 0.05, 1}};
     const std::vector<Case> k3 = {{"box:0.35,1.3,0.55", 0.12, 3}, {"box:1.6,1.1,0.07", 0.1, 3}};
-    int index = 0;
+    // 10^6 points of every volume for every lattice, and 10^5 of its surface.
     for (const LatticeType lattice : kLattices) {
-        // 10^6 points for two volumes of each lattice, 2·10^5 for the rest, so that every
-        // volume meets every lattice without the test taking long.
-        for (const Case& c : k1) expectCovers(lattice, c, index++ % 3 == 0 ? 1000000 : 200000);
+        for (const Case& c : k1) expectCovers(lattice, c, 1000000);
         for (const Case& c : k3) expectCovers(lattice, c, 1000000);
     }
 }
@@ -263,8 +261,8 @@ TEST(LatticeCli, PrintsCountAndStorageAndWritesCameras) {
     ASSERT_EQ(cube.exit_code, 0) << cube.err;
     const CameraList faces = readCameraList(dir / "cube.json");
     ASSERT_EQ(faces.cameras.size() % 6, 0u);
-    EXPECT_EQ(faces.cameras[0].camera.name, "e0000_f");
-    EXPECT_EQ(faces.cameras[5].camera.name, "e0000_d");
+    EXPECT_EQ(faces.cameras[0].camera.name, "e0000_px");
+    EXPECT_EQ(faces.cameras[5].camera.name, "e0000_nz");
     EXPECT_NEAR(faces.cameras[0].camera.fx, 128.0, 1e-9);  // 90° faces
     EXPECT_LE((faces.cameras[0].camera.C - Vec3d(1, 2, 3)).norm(), 0.2 + 1e-9);
 }

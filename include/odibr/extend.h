@@ -13,10 +13,10 @@
 // rendering; a rerun of the same command skips the finished ones.
 //
 // Camera names: e0000, e0001, ... (at least four digits) in the covering's order. A cubemap
-// extension camera is six 90° perspective faces named <name>_f, _b, _l, _r, _u, _d, looking
-// along the world +X (front), −X (back), +Y (left), −Y (right), +Z (up) and −Z (down).
+// extension camera is six 90° perspective faces named <name>_px, _nx, _py, _ny, _pz, _nz,
+// looking along the world +X (front), −X (back), +Y (left), −Y (right), +Z (up) and −Z (down)
+// (cube_faces.h).
 
-#include <array>
 #include <cstdint>
 #include <filesystem>
 #include <functional>
@@ -46,16 +46,6 @@ struct ExtensionCameraSettings {
 // "WxH" or "N" (erp: N × N/2; cubemap and perspective: N × N); a cubemap face is square.
 void parseExtensionResolution(const std::string& text, ExtensionCameraSettings& settings,
                               const std::string& field = "--res");
-
-// The six faces of a cubemap, in file order.
-struct CubeFace {
-    const char* suffix;  // appended to the extension camera's name
-    Vec3d axis;          // world direction the face looks along
-};
-[[nodiscard]] const std::array<CubeFace, 6>& cubeFaces();
-// A 90° square perspective face of `size` pixels at `centre` (image up as rig.h defines it).
-[[nodiscard]] Camera cubeFaceCamera(const std::string& name, const Vec3d& centre, int size,
-                                    const CubeFace& face, double depth_near, double depth_far);
 
 // The cameras of the extension: one per point, or six faces per point for a cubemap, each with
 // its colour and depth file names set.

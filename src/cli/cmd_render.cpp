@@ -12,6 +12,7 @@
 
 #include "commands.h"
 #include "odibr/atomic_file.h"
+#include "odibr/cube_faces.h"
 #include "odibr/disk_pattern.h"
 #include "odibr/error.h"
 #include "odibr/forward_warper.h"
@@ -38,6 +39,7 @@ struct RenderArgs {
     int edge_samples = 3;
     std::string inpaint = "none", debug;
     bool fix_edges = false;
+    bool cubemap = false;
 };
 
 // --debug NAME,...: the diagnostic images to write beside each view; true for disk-pattern.
@@ -88,6 +90,20 @@ std::vector<CameraEntry> selectViews(const std::string& file, CameraList list,
     return kept;
 }
 
+// Each view as the six faces of its cubemap, at the view's angular resolution.
+std::vector<CameraEntry> cubemapFacesOf(const std::vector<CameraEntry>& views) {
+    std::vector<CameraEntry> faces;
+    for (const CameraEntry& view : views) {
+        for (const Camera& face : cubeFaceCameras(view.camera, cubeFaceSize(view.camera))) {
+            CameraEntry entry = view;
+            entry.camera = face;
+            entry.depth_is_distance = false;
+            faces.push_back(entry);
+        }
+    }
+    return faces;
+}
+
 int runRender(const RenderArgs& args) {
     if (args.threads < 0) {
         throw Error("", "--threads", std::to_string(args.threads),
@@ -120,6 +136,7 @@ int runRender(const RenderArgs& args) {
     const auto start = std::chrono::steady_clock::now();
     std::vector<CameraEntry> views =
         selectViews(args.views, readCameraList(args.views), splitList(args.only));
+    if (args.cubemap) views = cubemapFacesOf(views);
     LightField lf = loadLightField(args.light_field, splitList(args.inputs));
     EdgeFixStats edges;
     if (args.fix_edges) edges = fixDepthEdges(lf);
@@ -236,6 +253,8 @@ Subcommand addRender(CLI::App& app) {
         ->capture_default_str();
     sub->add_option("--inputs", args->inputs, "Use only these input cameras (NAME,...)");
     sub->add_option("--only", args->only, "Render only these views (NAME,...)");
+    sub->add_flag("--cubemap", args->cubemap,
+                  "Render each view as six 90° faces <Name>_px, _nx, _py, _ny, _pz, _nz");
     sub->add_option("--edge-samples", args->edge_samples,
                     "Ray renderer: n × n colour rays for pixels on a depth edge (1 = off)")
         ->capture_default_str()

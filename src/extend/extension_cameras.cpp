@@ -3,6 +3,7 @@
 #include <algorithm>
 #include <cstdio>
 
+#include "odibr/cube_faces.h"
 #include "odibr/error.h"
 #include "odibr/extend.h"
 #include "odibr/film.h"
@@ -32,27 +33,6 @@ CameraEntry entryOf(const Camera& camera) {
 }
 
 }  // namespace
-
-const std::array<CubeFace, 6>& cubeFaces() {
-    // MPEG world axes: X forward, Y left, Z up.
-    static const std::array<CubeFace, 6> faces = {{{"_f", Vec3d::UnitX()},
-                                                   {"_b", -Vec3d::UnitX()},
-                                                   {"_l", Vec3d::UnitY()},
-                                                   {"_r", -Vec3d::UnitY()},
-                                                   {"_u", Vec3d::UnitZ()},
-                                                   {"_d", -Vec3d::UnitZ()}}};
-    return faces;
-}
-
-Camera cubeFaceCamera(const std::string& name, const Vec3d& centre, int size, const CubeFace& face,
-                      double depth_near, double depth_far) {
-    CameraSettings model;
-    model.width = model.height = size;
-    model.fov_deg = 90;
-    model.depth_near = depth_near;
-    model.depth_far = depth_far;
-    return makeCamera(model, name, centre, rotationLookingAlong(face.axis));
-}
 
 ExtensionProjection parseExtensionProjection(const std::string& text, const std::string& field) {
     if (text == "erp" || text == "equirectangular") return ExtensionProjection::Erp;
@@ -102,17 +82,14 @@ std::vector<CameraEntry> extensionCameras(const std::vector<Vec3d>& points,
     std::vector<CameraEntry> cameras;
     cameras.reserve(points.size() * std::size_t(camerasPerPoint(settings.projection)));
     for (std::size_t i = 0; i < points.size(); ++i) {
-        const std::string name = pointName(i, points.size());
+        const Camera camera = makeCamera(model, pointName(i, points.size()), points[i],
+                                         rotationLookingAlong(Vec3d::UnitX()));
         if (settings.projection != ExtensionProjection::Cubemap) {
-            const Mat3d R = rotationLookingAlong(Vec3d::UnitX());
-            cameras.push_back(entryOf(makeCamera(model, name, points[i], R)));
+            cameras.push_back(entryOf(camera));
             continue;
         }
-        for (const CubeFace& face : cubeFaces()) {
-            cameras.push_back(
-                entryOf(cubeFaceCamera(name + face.suffix, points[i], settings.width, face,
-                                       settings.depth_near, settings.depth_far)));
-        }
+        for (const Camera& face : cubeFaceCameras(camera, settings.width))
+            cameras.push_back(entryOf(face));
     }
     return cameras;
 }

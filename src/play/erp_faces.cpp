@@ -5,8 +5,8 @@
 #include <algorithm>
 #include <cmath>
 
+#include "odibr/cube_faces.h"
 #include "odibr/depth_codec.h"
-#include "odibr/extend.h"
 #include "odibr/play.h"
 
 namespace odibr {
@@ -40,13 +40,12 @@ void sampleColour(const View& erp, const Vec2d& px, float* rgb) {
 
 std::vector<View> cubeFacesOf(const View& erp) {
     const Camera& source = erp.camera();
-    const int size = std::max(1, source.width / 4);  // the equator's angular resolution
+    const int size = cubeFaceSize(source);
     std::vector<View> faces;
-    for (const CubeFace& face : cubeFaces()) {
+    for (const Camera& face : cubeFaceCameras(source, size)) {
         View v;
         v.entry = erp.entry;
-        v.entry.camera = cubeFaceCamera(source.name + face.suffix, source.C, size, face,
-                                        source.depth_near, source.depth_far);
+        v.entry.camera = face;
         v.entry.depth_is_distance = false;
         const Camera& cam = v.entry.camera;
         v.color = Image(size, size, 3);

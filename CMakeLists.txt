@@ -11,6 +11,17 @@ endif()
 
 option(ODIBR_BUILD_TESTS "Build the GoogleTest suite" ON)
 option(ODIBR_BUILD_BENCH "Build the Google Benchmark targets" ON)
+option(ODIBR_SANITIZE "Build everything with AddressSanitizer and UndefinedBehaviorSanitizer" OFF)
+option(ODIBR_FUZZ "Build the libFuzzer targets in fuzz/ (clang)" OFF)
+
+if(ODIBR_SANITIZE)
+  # -O1 keeps the suite fast enough while the reports keep their stack frames. Undefined
+  # behaviour stops the program, so that a test sees it as a failure.
+  set(ODIBR_SANITIZER_FLAGS -fsanitize=address,undefined -fno-sanitize-recover=undefined
+                            -fno-omit-frame-pointer)
+  add_compile_options(-O1 -g ${ODIBR_SANITIZER_FLAGS})
+  add_link_options(${ODIBR_SANITIZER_FLAGS})
+endif()
 
 find_package(embree 3 REQUIRED)
 # Debian 12's CMake configs for OpenImageIO and OpenEXR reference packages that are not
@@ -43,6 +54,14 @@ endif()
 
 file(GLOB ODIBR_CLI_SOURCES CONFIGURE_DEPENDS src/cli/*.cpp)
 add_executable(odibr ${ODIBR_CLI_SOURCES})
+if(ODIBR_SANITIZE)
+  # The sanitizers' options, built in (see the file); the leak suppressions cover third-party
+  # libraries only.
+  set(ODIBR_SANITIZER_OPTIONS ${CMAKE_SOURCE_DIR}/tests/sanitizers/default_options.cpp)
+  set_source_files_properties(${ODIBR_SANITIZER_OPTIONS} PROPERTIES COMPILE_DEFINITIONS
+    ODIBR_LSAN_SUPPRESSIONS="${CMAKE_SOURCE_DIR}/tests/sanitizers/lsan.supp")
+  target_sources(odibr PRIVATE ${ODIBR_SANITIZER_OPTIONS})
+endif()
 target_compile_options(odibr PRIVATE ${ODIBR_WARNINGS})
 target_link_libraries(odibr PRIVATE odibr_lib CLI11::CLI11 nlohmann_json::nlohmann_json)
 # The binary lives at build/odibr whatever the generator.
@@ -53,6 +72,9 @@ if(ODIBR_BUILD_TESTS)
   find_package(GTest REQUIRED)
   file(GLOB ODIBR_TEST_SOURCES CONFIGURE_DEPENDS tests/*.cpp)
   add_executable(odibr_tests ${ODIBR_TEST_SOURCES})
+  if(ODIBR_SANITIZE)
+    target_sources(odibr_tests PRIVATE ${ODIBR_SANITIZER_OPTIONS})
+  endif()
   target_compile_options(odibr_tests PRIVATE ${ODIBR_WARNINGS})
   target_include_directories(odibr_tests PRIVATE src tests)
   target_link_libraries(odibr_tests PRIVATE odibr_lib GTest::gtest GTest::gtest_main
@@ -62,7 +84,12 @@ if(ODIBR_BUILD_TESTS)
     ODIBR_BINARY="$<TARGET_FILE:odibr>")
   add_dependencies(odibr_tests odibr)
   include(GoogleTest)
-  gtest_discover_tests(odibr_tests DISCOVERY_TIMEOUT 60 PROPERTIES TIMEOUT 600)
+  # Sanitized tests run slower.
+  if(ODIBR_SANITIZE)
+    gtest_discover_tests(odibr_tests DISCOVERY_TIMEOUT 120 PROPERTIES TIMEOUT 1800)
+  else()
+    gtest_discover_tests(odibr_tests DISCOVERY_TIMEOUT 60 PROPERTIES TIMEOUT 600)
+  endif()
 endif()
 
 if(ODIBR_BUILD_BENCH)
@@ -94,4 +121,8 @@ if(ODIBR_BUILD_BENCH)
                 --settings ray,warp --repeats 1 --out ${CMAKE_BINARY_DIR}/bench-smoke)
     endif()
   endif()
+endif()
+
+if(ODIBR_FUZZ)
+  add_subdirectory(fuzz)
 endif()

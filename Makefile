@@ -1,12 +1,21 @@
 # odibr: the commands of the README.
 #   make demo   installs what is missing, builds, renders the embedded sample and evaluates it
 #   make test   installs what is missing, builds and runs the test suite
+#   make test-asan  builds the test suite with AddressSanitizer + UndefinedBehaviorSanitizer
+#                   (gcc) in build-asan/ and runs it
+#   make fuzz   builds the libFuzzer targets (clang) in build-fuzz/ and runs each for
+#               FUZZ_SECONDS (default 60)
 #   make bench  builds and runs the quick benchmarks on the embedded sample (about a minute)
 #   make bench-results  regenerates the reference results in bench/results/ (15-30 minutes)
 BUILD ?= build
+ASAN_BUILD ?= build-asan
+FUZZ_BUILD ?= build-fuzz
+FUZZ_SECONDS ?= 60
 JOBS ?= $(shell nproc)
+# ctest arguments of the sanitizer run, e.g. ASAN_CTEST_ARGS='-E Classroom' to leave tests out.
+ASAN_CTEST_ARGS ?=
 
-.PHONY: all deps configure build test demo bench bench-results format clean
+.PHONY: all deps configure build test test-asan fuzz demo bench bench-results format clean
 
 all: build
 
@@ -21,6 +30,20 @@ build: configure
 
 test: build
 	@ctest --test-dir $(BUILD) --output-on-failure -j $(JOBS)
+
+# -O1 with the sanitizers (CMakeLists.txt); benchmarks are left out.
+test-asan: deps
+	@cmake -S . -B $(ASAN_BUILD) -G Ninja -DCMAKE_BUILD_TYPE=RelWithDebInfo -DODIBR_SANITIZE=ON \
+	  -DODIBR_BUILD_BENCH=OFF > /dev/null
+	@cmake --build $(ASAN_BUILD) -j $(JOBS)
+	@ctest --test-dir $(ASAN_BUILD) --output-on-failure -j $(JOBS) $(ASAN_CTEST_ARGS)
+
+fuzz:
+	@./scripts/install-deps.sh fuzz
+	@CC=clang CXX=clang++ cmake -S . -B $(FUZZ_BUILD) -G Ninja -DCMAKE_BUILD_TYPE=RelWithDebInfo \
+	  -DODIBR_FUZZ=ON -DODIBR_BUILD_TESTS=OFF -DODIBR_BUILD_BENCH=OFF > /dev/null
+	@cmake --build $(FUZZ_BUILD) -j $(JOBS) --target odibr_fuzz_targets
+	@./fuzz/run.sh $(FUZZ_BUILD) $(FUZZ_SECONDS)
 
 demo: build
 	@./scripts/demo.sh $(BUILD)
@@ -38,4 +61,4 @@ format:
 	@clang-format -i $$(git ls-files '*.cpp' '*.h')
 
 clean:
-	@rm -rf $(BUILD)
+	@rm -rf $(BUILD) $(ASAN_BUILD) $(FUZZ_BUILD)

@@ -1,6 +1,8 @@
 #!/usr/bin/env bash
 # Installs the Debian 12 packages odibr builds and tests with. Idempotent: installs only
 # what is missing, and uses sudo only when not already root.
+#   install-deps.sh        what `make test` and `make test-asan` need (gcc's sanitizers)
+#   install-deps.sh fuzz   also clang and its libFuzzer runtime, for `make fuzz`
 set -euo pipefail
 
 packages=(
@@ -10,6 +12,9 @@ packages=(
   libgtest-dev libgmock-dev libbenchmark-dev
   libopenmpi-dev openmpi-bin
 )
+if [ "${1:-}" = fuzz ]; then
+  packages+=(clang libclang-rt-dev)
+fi
 
 missing=()
 for p in "${packages[@]}"; do

@@ -9,6 +9,7 @@
 // whole sphere only as faces. Cubemap extensions are used as they are.
 
 #include <filesystem>
+#include <istream>
 #include <memory>
 #include <string>
 #include <vector>
@@ -27,6 +28,8 @@ struct Pose {
 // An MPEG pose trace: one "X,Y,Z,Yaw,Pitch,Roll" line per frame (metres, degrees), an optional
 // header line; throws odibr::Error naming the file, line and value at fault.
 [[nodiscard]] std::vector<Pose> readPoseTrace(const std::filesystem::path& file);
+// The same from a stream; `file` names it in errors.
+[[nodiscard]] std::vector<Pose> readPoseTrace(std::istream& in, const std::string& file);
 
 // The camera `model` moved to a pose.
 [[nodiscard]] Camera cameraAtPose(const Camera& model, const Pose& pose, const std::string& name);

@@ -10,6 +10,7 @@
 #include "commands.h"
 #include "odibr/error.h"
 #include "odibr/extend.h"
+#include "odibr/interrupt.h"
 #include "options.h"
 
 namespace odibr::cli {
@@ -68,6 +69,7 @@ ExtendOptions optionsOf(const ExtendArgs& args) {
 
 int runExtend(const ExtendArgs& args) {
     if (args.merge) return runMerge(args);
+    installInterruptHandlers();
     if (args.threads < 0) {
         throw Error("", "--threads", std::to_string(args.threads),
                     "expected 0 (all cores) or more");

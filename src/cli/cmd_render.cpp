@@ -18,6 +18,7 @@
 #include "odibr/forward_warper.h"
 #include "odibr/image_io.h"
 #include "odibr/inpaint.h"
+#include "odibr/interrupt.h"
 #include "odibr/lightfield.h"
 #include "odibr/preprocess.h"
 #include "odibr/ray_renderer.h"
@@ -105,6 +106,7 @@ std::vector<CameraEntry> cubemapFacesOf(const std::vector<CameraEntry>& views) {
 }
 
 int runRender(const RenderArgs& args) {
+    installInterruptHandlers();
     if (args.threads < 0) {
         throw Error("", "--threads", std::to_string(args.threads),
                     "expected 0 (all cores) or more");

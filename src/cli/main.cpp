@@ -1,5 +1,6 @@
 // odibr: offline depth-image-based rendering.
-// Exit codes: 0 success, 2 bad input (odibr::Error, bad options), 1 internal failure.
+// Exit codes: 0 success, 2 bad input (odibr::Error, bad options), 1 internal failure,
+// 128 + the signal's number when stopped by SIGINT (130) or SIGTERM (143).
 
 #include <iostream>
 #include <string>
@@ -7,6 +8,7 @@
 
 #include "commands.h"
 #include "odibr/error.h"
+#include "odibr/interrupt.h"
 
 namespace {
 
@@ -43,9 +45,16 @@ int main(int argc, char** argv) {
     }
     try {
         for (const auto& sub : subcommands) {
-            if (sub.app->parsed()) return sub.run();
+            if (!sub.app->parsed()) continue;
+            const int status = sub.run();
+            // The status tells a caller that a signal came, even one after the run's last check.
+            odibr::throwIfInterrupted();
+            return status;
         }
         return 2;
+    } catch (const odibr::Interrupted& e) {
+        std::cerr << "odibr: " << e.what() << "; the files written so far are complete\n";
+        return e.exitCode();
     } catch (const odibr::Error& e) {
         std::cerr << "odibr: error: " << oneLine(e.what()) << "\n";
         return 2;

@@ -6,6 +6,7 @@
 #include "extension_run.h"
 #include "manifest.h"
 #include "odibr/error.h"
+#include "odibr/interrupt.h"
 #include "progress.h"
 
 namespace odibr {
@@ -27,6 +28,8 @@ ExtendSummary runHere(const ExtendOptions& options, const LightField& inputs, Ex
     renderer.prepare(pendingCameras(run));
     Progress progress(run.range.last - run.range.first, run.skipped, !options.quiet);
     for (const std::size_t index : run.pending) {
+        // The manifest lists every view finished so far: a rerun resumes from it.
+        throwIfInterrupted();
         renderAndWrite(renderer, run.job, index, options.out);
         manifest.record(run.job.cameras[index].camera.name);
         progress.viewDone();

@@ -10,6 +10,7 @@
 
 #include "odibr/error.h"
 #include "odibr/image_io.h"
+#include "odibr/interrupt.h"
 
 namespace odibr {
 
@@ -224,6 +225,7 @@ LightField loadLightField(const fs::path& dir_or_file, const std::vector<std::st
     std::vector<std::exception_ptr> errors(list.cameras.size());
     tbb::parallel_for(std::size_t(0), list.cameras.size(), [&](std::size_t i) {
         try {
+            throwIfInterrupted();
             View& v = lf.views[i];
             v.entry = list.cameras[i];
             v.color = loadColor(colorFileOf(lf.dir, v.entry), v.entry);

@@ -43,6 +43,10 @@ bool parseNumbers(const std::string& line, double* values) {
 std::vector<Pose> readPoseTrace(const std::filesystem::path& file) {
     std::ifstream in(file);
     if (!in) throw Error(file.string(), "", "", "cannot read pose trace");
+    return readPoseTrace(in, file.string());
+}
+
+std::vector<Pose> readPoseTrace(std::istream& in, const std::string& file) {
     std::vector<Pose> poses;
     std::string line;
     for (std::size_t number = 1; std::getline(in, line); ++number) {
@@ -51,16 +55,16 @@ std::vector<Pose> readPoseTrace(const std::filesystem::path& file) {
         double v[6];
         if (!parseNumbers(text, v)) {
             if (poses.empty() && number == 1) continue;  // the header
-            throw Error(file.string(), "line " + std::to_string(number),
+            throw Error(file, "line " + std::to_string(number),
                         text.size() > 60 ? text.substr(0, 57) + "..." : text,
                         "expected six numbers X,Y,Z,Yaw,Pitch,Roll");
         }
         if (poses.size() == kMaxPoses) {
-            throw Error(file.string(), "", "", "more than " + std::to_string(kMaxPoses) + " poses");
+            throw Error(file, "", "", "more than " + std::to_string(kMaxPoses) + " poses");
         }
         poses.push_back({Vec3d(v[0], v[1], v[2]), {v[3], v[4], v[5]}});
     }
-    if (poses.empty()) throw Error(file.string(), "", "", "no poses");
+    if (poses.empty()) throw Error(file, "", "", "no poses");
     return poses;
 }
 

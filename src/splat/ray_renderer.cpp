@@ -8,6 +8,7 @@
 #include <cmath>
 
 #include "embree_scene.h"
+#include "odibr/interrupt.h"
 #include "scene_cache.h"
 
 namespace odibr {
@@ -205,6 +206,7 @@ struct RayRenderer::Impl {
         const int ts = settings.tile_size;
         const int tiles_x = (view.width + ts - 1) / ts, tiles_y = (view.height + ts - 1) / ts;
         tbb::parallel_for(0, tiles_x * tiles_y, [&](int tile) {
+            throwIfInterrupted();  // an exception cancels the remaining tiles
             const int x0 = (tile % tiles_x) * ts, y0 = (tile / tiles_x) * ts;
             const int x1 = std::min(x0 + ts, view.width), y1 = std::min(y0 + ts, view.height);
             std::vector<int> slots;

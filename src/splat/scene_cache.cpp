@@ -4,6 +4,7 @@
 #include <numeric>
 
 #include "odibr/error.h"
+#include "odibr/interrupt.h"
 
 namespace odibr {
 
@@ -79,6 +80,7 @@ std::vector<std::shared_ptr<const SurfelScene>> SceneCache::acquire(
     out.reserve(cameras.size());
     for (int c : cameras) {
         if (!m_scenes[c]) {
+            throwIfInterrupted();
             const auto start = std::chrono::steady_clock::now();
             auto scene = std::make_shared<const SurfelScene>(
                 m_device, buildSurfels(m_light_field.views[c], m_origin, m_settings));

@@ -10,6 +10,7 @@
 #include <memory>
 
 #include "odibr/error.h"
+#include "odibr/interrupt.h"
 
 namespace odibr {
 
@@ -186,6 +187,7 @@ Film ForwardWarper::render(const Camera& view) const {
     const auto forEachRow = [&](auto&& per_row) {
         tbb::parallel_for(tbb::blocked_range<std::size_t>(0, rows.size(), 4),
                           [&](const tbb::blocked_range<std::size_t>& range) {
+                              throwIfInterrupted();
                               for (std::size_t r = range.begin(); r < range.end(); ++r) {
                                   per_row(rows[r].first, rows[r].second);
                               }

@@ -20,7 +20,8 @@ struct YawPitchRoll {
 // Rz(yaw)·Ry(pitch)·Rx(roll) in MPEG axes (camera-to-world).
 [[nodiscard]] Mat3d mpegRotation(const YawPitchRoll& angles);
 [[nodiscard]] Mat3d worldFromCameraFromMpeg(const YawPitchRoll& angles);
-// Inverse of worldFromCameraFromMpeg(); at pitch ±90° (gimbal lock) roll is set to 0.
+// Inverse of worldFromCameraFromMpeg(), exact to rounding near gimbal lock too; where the
+// forward axis is exactly vertical (pitch ±90°) only yaw ∓ roll is defined and roll is 0.
 [[nodiscard]] YawPitchRoll mpegFromWorldFromCamera(const Mat3d& R_wc);
 
 struct OpenCvExtrinsics {

@@ -48,8 +48,11 @@ class RayRenderer final : public Renderer {
     // The first-hit queries of render() alone (no colour, no blending), for benchmarks;
     // returns the number of hits.
     [[nodiscard]] std::size_t traceOnly(const Camera& view) const;
+    // Bytes of the surfel scenes a view needs (estimated for scenes not built yet).
+    [[nodiscard]] std::size_t sceneBytesFor(const Camera& view) const;
     // Builds the scenes that these views can activate, ahead of rendering them, when they fit
-    // in the memory budget together.
+    // in the memory budget together. Throws odibr::Error, naming the bytes needed, when some
+    // view alone needs more than the budget.
     void prepare(const std::vector<Camera>& views) const;
     [[nodiscard]] RayStats stats() const;
 

@@ -35,30 +35,28 @@ ViewCone pixelRegionCone(const Camera& view, int x0, int y0, int x1, int y1) {
         return {apex, view.axis(), kPi};  // too wide for a useful cone
     }
     // The widest rays of a pixel rectangle lie on its border (the projections are monotonic
-    // over any rectangle narrower than a hemisphere); sample the border's pixel corners.
+    // over any rectangle narrower than a hemisphere); sample the border's pixel corners, edge
+    // by edge. Margin: the largest angle between neighbouring samples of an edge covers the
+    // rays between them.
     std::vector<Vec3d> border;
+    double gap = 0;
+    const auto sampleEdge = [&](const Vec2d& from, const Vec2d& to, int steps) {
+        for (int i = 0; i <= steps; ++i) {
+            border.push_back(view.rayDirection(from + (to - from) * (double(i) / steps)));
+            if (i > 0) gap = std::max(gap, angleBetween(border.back(), border[border.size() - 2]));
+        }
+    };
     const int steps_x = std::min(x1 - x0, 64), steps_y = std::min(y1 - y0, 64);
-    for (int i = 0; i <= steps_x; ++i) {
-        const double x = x0 + double(x1 - x0) * i / steps_x;
-        border.push_back(view.rayDirection({x, double(y0)}));
-        border.push_back(view.rayDirection({x, double(y1)}));
-    }
-    for (int j = 0; j <= steps_y; ++j) {
-        const double y = y0 + double(y1 - y0) * j / steps_y;
-        border.push_back(view.rayDirection({double(x0), y}));
-        border.push_back(view.rayDirection({double(x1), y}));
-    }
+    sampleEdge(Vec2d(x0, y0), Vec2d(x1, y0), steps_x);
+    sampleEdge(Vec2d(x0, y1), Vec2d(x1, y1), steps_x);
+    sampleEdge(Vec2d(x0, y0), Vec2d(x0, y1), steps_y);
+    sampleEdge(Vec2d(x1, y0), Vec2d(x1, y1), steps_y);
     Vec3d sum = Vec3d::Zero();
     for (const Vec3d& d : border) sum += d;
     if (sum.norm() < 1e-9) return {apex, view.axis(), kPi};
     const Vec3d axis = sum.normalized();
     double widest = 0;
     for (const Vec3d& d : border) widest = std::max(widest, angleBetween(axis, d));
-    // Margin: the largest angle between neighbouring border samples covers the rays between.
-    double gap = 0;
-    for (std::size_t k = 2; k < border.size(); ++k) {
-        gap = std::max(gap, angleBetween(border[k], border[k - 2]));
-    }
     return {apex, axis, std::min(kPi, widest + gap + 1e-6)};
 }
 

@@ -54,7 +54,10 @@ std::optional<Vec2d> Camera::projectCamera(const Vec3d& p) const {
     const double phi = degrees(std::atan2(-p.x(), p.z()));
     const double theta = degrees(std::atan2(-p.y(), horizontal));
     double u = (hor_max_deg - phi) / (hor_max_deg - hor_min_deg) * width;
-    const double v = (ver_max_deg - theta) / (ver_max_deg - ver_min_deg) * height;
+    double v = (ver_max_deg - theta) / (ver_max_deg - ver_min_deg) * height;
+    // The south pole lies on the bottom edge: it belongs to the last row, so that a camera
+    // reaching down to −90° sees straight down.
+    if (ver_min_deg <= -90.0 && v >= height) v = std::nextafter(double(height), 0.0);
     if (hasFullLongitude()) {
         // The ±180° seam: wrap so that every longitude has exactly one column.
         u = std::fmod(u, double(width));

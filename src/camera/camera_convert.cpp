@@ -36,17 +36,17 @@ Mat3d worldFromCameraFromMpeg(const YawPitchRoll& angles) {
 
 YawPitchRoll mpegFromWorldFromCamera(const Mat3d& R_wc) {
     const Mat3d r = R_wc * mpegFromOpenCvAxes().transpose();
-    const double cos_pitch = std::hypot(r(0, 0), r(1, 0));
+    // Yaw from the forward axis' heading; at gimbal lock (forward straight up or down) only
+    // yaw − roll (or yaw + roll) is defined, and roll = 0 is chosen.
+    const bool locked = r(0, 0) == 0 && r(1, 0) == 0;
+    const double yaw = locked ? std::atan2(-r(0, 1), r(1, 1)) : std::atan2(r(1, 0), r(0, 0));
+    // Pitch and roll from Rz(yaw)ᵀ·r = Ry(pitch)·Rx(roll), whose entries are all of order 1:
+    // read off r directly, near the lock they would lose the digits that yaw and roll share.
+    const double c = std::cos(yaw), s = std::sin(yaw);
     YawPitchRoll a;
-    a.pitch_deg = degrees(std::atan2(-r(2, 0), cos_pitch));
-    if (cos_pitch > 1e-9) {
-        a.yaw_deg = degrees(std::atan2(r(1, 0), r(0, 0)));
-        a.roll_deg = degrees(std::atan2(r(2, 1), r(2, 2)));
-    } else {
-        // Gimbal lock: only yaw − roll (or yaw + roll) is defined; choose roll = 0.
-        a.yaw_deg = degrees(std::atan2(-r(0, 1), r(1, 1)));
-        a.roll_deg = 0;
-    }
+    a.yaw_deg = degrees(yaw);
+    a.pitch_deg = degrees(std::atan2(-r(2, 0), c * r(0, 0) + s * r(1, 0)));
+    a.roll_deg = degrees(std::atan2(s * r(0, 2) - c * r(1, 2), c * r(1, 1) - s * r(0, 1)));
     return a;
 }
 

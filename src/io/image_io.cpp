@@ -146,6 +146,9 @@ void writeImageFile(const fs::path& file, const Image& image, SampleType type) {
                                                                    : OIIO::TypeDesc::FLOAT;
         OIIO::ImageSpec spec(image.width, image.height, image.channels, format);
         if (image.channels == 1 && type == SampleType::Float) spec.channelnames = {"Y"};
+        // No time stamp (OpenImageIO writes the current time into EXR headers otherwise), so
+        // that the same image always gives the same bytes.
+        spec.attribute("DateTime", "");
         if (!output->open(temporary.string(), spec) ||
             !output->write_image(OIIO::TypeDesc::FLOAT, image.pixels.data()) || !output->close()) {
             throw Error(file.string(), "", "", "cannot write image: " + output->geterror());

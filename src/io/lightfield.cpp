@@ -242,8 +242,15 @@ LightField loadLightField(const fs::path& dir_or_file, const std::vector<std::st
 }
 
 Vec3d rigCentre(const std::vector<Camera>& cameras) {
+    // Summed in a fixed order of the positions, so that the centre (and everything rebased on
+    // it) is bit for bit the same whatever the order of the cameras.
+    std::vector<Vec3d> positions;
+    for (const Camera& c : cameras) positions.push_back(c.C);
+    std::sort(positions.begin(), positions.end(), [](const Vec3d& a, const Vec3d& b) {
+        return std::lexicographical_compare(a.data(), a.data() + 3, b.data(), b.data() + 3);
+    });
     Vec3d sum = Vec3d::Zero();
-    for (const Camera& c : cameras) sum += c.C;
+    for (const Vec3d& p : positions) sum += p;
     return cameras.empty() ? sum : Vec3d(sum / double(cameras.size()));
 }
 

@@ -6,6 +6,7 @@
 #include <algorithm>
 #include <atomic>
 #include <cmath>
+#include <numeric>
 
 #include "embree_scene.h"
 #include "odibr/interrupt.h"
@@ -165,6 +166,9 @@ struct RayRenderer::Impl {
     std::vector<Camera> cameras;
     Vec3d origin;
     std::vector<Vec3f> centres, axes;  // rebased to origin, for the per-ray window test
+    // Each camera's place in name order: ties between equal weights are broken by it, so that
+    // the blend's summation order does not depend on the order of the inputs.
+    std::vector<int> name_rank;
     mutable SceneCache cache;
     mutable std::atomic<std::size_t> rays{0}, camera_rays{0};
 
@@ -179,6 +183,12 @@ struct RayRenderer::Impl {
             centres.push_back((c.C - origin).cast<float>());
             axes.push_back(c.axis().cast<float>());
         }
+        std::vector<int> by_name(cameras.size());
+        std::iota(by_name.begin(), by_name.end(), 0);
+        std::stable_sort(by_name.begin(), by_name.end(),
+                         [&](int a, int b) { return cameras[a].name < cameras[b].name; });
+        name_rank.resize(cameras.size());
+        for (std::size_t r = 0; r < by_name.size(); ++r) name_rank[by_name[r]] = int(r);
     }
 
     // Everything one view's tiles share.
@@ -236,8 +246,10 @@ struct RayRenderer::Impl {
             const float w = settings.blend.window.weight(ctx.origin_f, df, centres[c], axes[c]);
             if (w > 0) active.push_back({w, slot});
         }
-        std::sort(active.begin(), active.end(), [](const auto& a, const auto& b) {
-            return a.weight != b.weight ? a.weight > b.weight : a.slot < b.slot;
+        std::sort(active.begin(), active.end(), [&](const auto& a, const auto& b) {
+            return a.weight != b.weight
+                       ? a.weight > b.weight
+                       : name_rank[ctx.candidates[a.slot]] < name_rank[ctx.candidates[b.slot]];
         });
         // Cameras far weaker than the ray's strongest change its colour little but cost a
         // full trace each.
@@ -466,11 +478,19 @@ std::size_t RayRenderer::traceOnly(const Camera& view) const {
     return hit_count.load();
 }
 
+std::size_t RayRenderer::sceneBytesFor(const Camera& view) const {
+    return m_impl->cache.bytesNeeded(
+        camerasWithinWindow(viewCone(view), m_impl->cameras, m_impl->settings.blend.window.radius));
+}
+
 void RayRenderer::prepare(const std::vector<Camera>& views) const {
     std::vector<int> all;
     for (const Camera& view : views) {
-        for (int c : camerasWithinWindow(viewCone(view), m_impl->cameras,
-                                         m_impl->settings.blend.window.radius)) {
+        const std::vector<int> needed = camerasWithinWindow(viewCone(view), m_impl->cameras,
+                                                            m_impl->settings.blend.window.radius);
+        // Refused here, before anything is built or written, not part-way through the views.
+        m_impl->cache.requireFits(needed, "view '" + view.name + "'");
+        for (int c : needed) {
             if (std::find(all.begin(), all.end(), c) == all.end()) all.push_back(c);
         }
     }

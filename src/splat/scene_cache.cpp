@@ -1,6 +1,7 @@
 #include "scene_cache.h"
 
 #include <algorithm>
+#include <cstdio>
 #include <numeric>
 
 #include "odibr/error.h"
@@ -13,8 +14,18 @@ namespace {
 // Measured: ≈ 32 B of surfel buffers plus ≤ 30 B of BVH per surfel.
 constexpr std::size_t kBytesPerSurfelEstimate = 64;
 
-std::string mebibytes(std::size_t bytes) {
-    return std::to_string((bytes + (1u << 20) - 1) >> 20) + " MiB";
+// "1.0 KiB", "68.0 KiB", "3.2 MiB", "1.50 GiB".
+std::string sizeText(std::size_t bytes) {
+    char text[32];
+    const double b = double(bytes);
+    if (b < 1024.0 * 1024) {
+        std::snprintf(text, sizeof text, "%.1f KiB", b / 1024);
+    } else if (b < 1024.0 * 1024 * 1024) {
+        std::snprintf(text, sizeof text, "%.1f MiB", b / (1024.0 * 1024));
+    } else {
+        std::snprintf(text, sizeof text, "%.2f GiB", b / (1024.0 * 1024 * 1024));
+    }
+    return text;
 }
 
 }  // namespace
@@ -37,7 +48,7 @@ std::size_t SceneCache::estimateBytes(int camera) const {
     return m_valid_pixels[camera] * kBytesPerSurfelEstimate + 4096;
 }
 
-std::size_t SceneCache::bytesNeeded(const std::vector<int>& cameras) const {
+std::size_t SceneCache::bytesNeededLocked(const std::vector<int>& cameras) const {
     std::size_t total = 0;
     for (int c : cameras) total += m_scenes[c] ? m_scenes[c]->bytes() : estimateBytes(c);
     return total;
@@ -45,7 +56,27 @@ std::size_t SceneCache::bytesNeeded(const std::vector<int>& cameras) const {
 
 bool SceneCache::fits(const std::vector<int>& cameras) const {
     const std::lock_guard<std::mutex> lock(m_mutex);
-    return bytesNeeded(cameras) <= m_budget;
+    return bytesNeededLocked(cameras) <= m_budget;
+}
+
+std::size_t SceneCache::bytesNeeded(const std::vector<int>& cameras) const {
+    const std::lock_guard<std::mutex> lock(m_mutex);
+    return bytesNeededLocked(cameras);
+}
+
+void SceneCache::requireFits(const std::vector<int>& cameras, const std::string& who) const {
+    const std::lock_guard<std::mutex> lock(m_mutex);
+    requireFitsLocked(cameras, who);
+}
+
+void SceneCache::requireFitsLocked(const std::vector<int>& cameras, const std::string& who) const {
+    const std::size_t needed = bytesNeededLocked(cameras);
+    if (needed <= m_budget) return;
+    throw Error("", "--max-memory", sizeText(m_budget),
+                who + " needs " + std::to_string(needed) + " bytes (" + sizeText(needed) +
+                    ") for the surfel scenes of " + std::to_string(cameras.size()) +
+                    (cameras.size() == 1 ? " camera" : " cameras") +
+                    "; raise --max-memory or use fewer --inputs");
 }
 
 void SceneCache::evictFor(std::size_t needed, const std::vector<int>& keep) {
@@ -65,15 +96,9 @@ void SceneCache::evictFor(std::size_t needed, const std::vector<int>& keep) {
 std::vector<std::shared_ptr<const SurfelScene>> SceneCache::acquire(
     const std::vector<int>& cameras) {
     const std::lock_guard<std::mutex> lock(m_mutex);
-    const std::size_t needed_total = bytesNeeded(cameras);
+    requireFitsLocked(cameras, "a view");
     std::size_t missing = 0;
     for (int c : cameras) missing += m_scenes[c] ? 0 : estimateBytes(c);
-    if (needed_total > m_budget) {
-        throw Error("", "--max-memory", mebibytes(m_budget),
-                    "a view needs the surfel scenes of " + std::to_string(cameras.size()) +
-                        " cameras, about " + mebibytes(needed_total) +
-                        "; raise --max-memory or use fewer --inputs");
-    }
     evictFor(missing, cameras);
 
     std::vector<std::shared_ptr<const SurfelScene>> out;

@@ -7,6 +7,7 @@
 #include <list>
 #include <memory>
 #include <mutex>
+#include <string>
 #include <vector>
 
 #include "embree_scene.h"
@@ -27,6 +28,13 @@ class SceneCache {
     // Whether the scenes of `cameras` fit in the budget together.
     [[nodiscard]] bool fits(const std::vector<int>& cameras) const;
 
+    // Bytes the scenes of `cameras` take together: built ones as built, the others estimated.
+    [[nodiscard]] std::size_t bytesNeeded(const std::vector<int>& cameras) const;
+
+    // Throws odibr::Error, naming the bytes needed, when the scenes of `cameras` cannot fit in
+    // the budget together; `who` says what needs them (e.g. "view 'v1'").
+    void requireFits(const std::vector<int>& cameras, const std::string& who) const;
+
     // Conservative size of a camera's scene before it is built (surfels and BVH).
     [[nodiscard]] std::size_t estimateBytes(int camera) const;
 
@@ -43,7 +51,8 @@ class SceneCache {
 
   private:
     void evictFor(std::size_t needed, const std::vector<int>& keep);
-    [[nodiscard]] std::size_t bytesNeeded(const std::vector<int>& cameras) const;
+    [[nodiscard]] std::size_t bytesNeededLocked(const std::vector<int>& cameras) const;
+    void requireFitsLocked(const std::vector<int>& cameras, const std::string& who) const;
 
     const LightField& m_light_field;
     Vec3d m_origin;

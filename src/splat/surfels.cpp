@@ -8,6 +8,8 @@
 #include <limits>
 #include <optional>
 
+#include "odibr/depth_codec.h"
+
 namespace odibr {
 namespace {
 
@@ -18,7 +20,7 @@ class ViewGeometry {
         : m_cam(view.camera()), m_depth(view.depth), m_w(m_cam.width), m_h(m_cam.height) {}
 
     [[nodiscard]] bool valid(int x, int y) const {
-        return x >= 0 && y >= 0 && x < m_w && y < m_h && m_depth.at(x, y) > 0;
+        return x >= 0 && y >= 0 && x < m_w && y < m_h && isValidDepth(m_depth.at(x, y));
     }
     [[nodiscard]] float depth(int x, int y) const { return m_depth.at(x, y); }
     [[nodiscard]] Vec3d point(int x, int y) const {

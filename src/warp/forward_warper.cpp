@@ -9,6 +9,7 @@
 #include <cstring>
 #include <memory>
 
+#include "odibr/depth_codec.h"
 #include "odibr/error.h"
 #include "odibr/interrupt.h"
 
@@ -168,7 +169,7 @@ Film ForwardWarper::render(const Camera& view) const {
         const Vec3d disk_centre = Vec3d::Zero(), disk_axis(0, 0, 1);
         for (int x = 0; x < in.width; ++x) {
             const float z = depth_row[x];
-            if (z == 0) continue;
+            if (!isValidDepth(z)) continue;  // 0 from the loader; NaN, Inf and the like in memory
             const Vec3d p_in = in.unprojectCamera({x + 0.5, y + 0.5}, z);
             double w = window.weight(src.view_in_input, Vec3d(p_in - src.view_in_input),
                                      disk_centre, disk_axis);

@@ -140,6 +140,42 @@ TEST(Renderers, SyntheticPlaneViewAbove40dB) {
     }
 }
 
+// A 360° input looks every way: its disk window faces every ray, so from that camera alone its
+// own pose comes back whole (no hemisphere behind it lost), and a view beside it is covered.
+TEST(Renderers, EquirectangularInputsCoverEveryDirection) {
+    const SynthScene scene = makeScene("room");
+    CameraSettings settings;
+    settings.projection = Projection::Equirectangular;
+    settings.width = 96;
+    settings.height = 48;
+    const LightField lf =
+        synthLightField(scene, makeRig(parseRigSpec("icosphere:1:0.2"), settings), 2);
+    const Camera& own = lf.views.front().camera();
+    Camera beside = own;
+    beside.C += Vec3d(0.03, -0.02, 0.01);
+    Image truth_color, truth_depth;
+    renderView(scene, beside, 2, truth_color, truth_depth);
+    for (const std::string method : {"ray", "warp"}) {
+        LightField one;
+        one.views.push_back(lf.views.front());
+        BlendSettings blend = autoBlend(one, {own});
+        RaySettings ray;
+        ray.blend = blend;
+        ray.edge_samples_per_axis = 1;  // anti-aliasing would re-filter the input's edges
+        const std::unique_ptr<Renderer> renderer =
+            method == "ray" ? std::unique_ptr<Renderer>(std::make_unique<RayRenderer>(one, ray))
+                            : std::make_unique<ForwardWarper>(one, blend, Rounding::Hybrid);
+        const Film identity = renderer->render(own);
+        EXPECT_LT(identity.holeFraction(), 1e-3) << method;
+        EXPECT_GE(psnrAgainst(identity, one.views.front().color), 45.0) << method;
+        // From all inputs, a view beside the first: every direction has a camera.
+        const auto all = makeRenderer(method, lf, autoBlend(lf, {beside}));
+        const Film film = all->render(beside);
+        EXPECT_LT(film.holeFraction(), 0.01) << method;
+        EXPECT_GE(psnrAgainst(film, truth_color), 25.0) << method;
+    }
+}
+
 // The path-traced classroom: every gt view, both renderers, default settings.
 TEST(Renderers, ClassroomGroundTruthViews) {
     ODIBR_REQUIRE_SHARED(dir, "classroom_ico42_256");

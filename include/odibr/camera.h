@@ -47,6 +47,13 @@ struct Camera {
     double depth_near = 0, depth_far = 0;  // declared depth range in metres (0 when unknown)
 
     [[nodiscard]] Vec3d axis() const { return R_wc.col(2); }
+    // The axis of the camera's disk window (see disk_window.h): zero for an equirectangular
+    // camera wider than a hemisphere, which looks every way and whose disk faces every ray.
+    [[nodiscard]] Vec3d windowAxis() const {
+        const bool omnidirectional =
+            projection == Projection::Equirectangular && hor_max_deg - hor_min_deg > 180.0;
+        return omnidirectional ? Vec3d::Zero() : axis();
+    }
     [[nodiscard]] Vec3d toCamera(const Vec3d& world) const {
         return R_wc.transpose() * (world - C);
     }

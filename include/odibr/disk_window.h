@@ -8,6 +8,8 @@
 // The weight depends on the line only, so a renderer can pick a ray's active cameras before
 // it traces anything. Lines that run parallel to the plane, or against the way the camera
 // looks (dot(d, a) ≤ 0: the camera cannot have seen anything along them), get weight 0.
+// An omnidirectional camera (an equirectangular one wider than a hemisphere) looks every way:
+// its disk is the one facing the line, so rho is the line's distance from C.
 
 #include <cmath>
 #include <limits>
@@ -24,10 +26,15 @@ enum class Falloff { Gaussian, Linear };
 [[nodiscard]] const char* falloffName(Falloff falloff);
 
 // Distance from C at which the line crosses the camera's plane; +inf when it never does in
-// the camera's direction.
+// the camera's direction. A zero axis is an omnidirectional camera's (Camera::windowAxis): its
+// disk faces every line, and rho is the line's distance from C.
 template <typename Vec>
 [[nodiscard]] inline auto windowDistance(const Vec& O, const Vec& d, const Vec& C, const Vec& a) {
     using Scalar = typename Vec::Scalar;
+    if (a.squaredNorm() == Scalar(0)) {
+        const Vec to_centre = C - O;
+        return (to_centre - (to_centre.dot(d) / d.squaredNorm()) * d).norm();
+    }
     const Scalar denom = d.dot(a);
     const Scalar tolerance = Scalar(1e-7) * d.norm();
     if (!(denom > tolerance)) return std::numeric_limits<Scalar>::infinity();

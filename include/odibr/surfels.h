@@ -9,6 +9,7 @@
 
 #include <cstddef>
 #include <cstdint>
+#include <cstring>
 #include <vector>
 
 #include "odibr/geometry.h"
@@ -23,28 +24,43 @@ struct SurfelSettings {
     float max_stretch = 5.76f;
 };
 
-struct SurfelSet {
-    // Per surfel, (x, y, z, radius) relative to `origin` and a unit normal; the layouts are
-    // those of Embree's point buffers, padded at the end as Embree requires for shared buffers.
-    std::vector<float> centres;         // 4 floats per surfel
-    std::vector<float> normals;         // 3 floats per surfel
-    std::vector<std::uint32_t> pixels;  // the pixel index (y * width + x) of each surfel
-    // Per pixel of the view: 1 where a depth edge touches the pixel (some 8-neighbour is
-    // missing or on another surface). Such pixels' colours mix both sides of the edge.
-    std::vector<std::uint8_t> edge_pixels;
-    Vec3d origin = Vec3d::Zero();
+enum PixelFlag : std::uint8_t {
+    // A depth edge touches the pixel (some 8-neighbour is missing or on another surface): its
+    // colour mixes both sides of the edge.
+    kEdgePixel = 1,
+    // The 4 × 4 pixels from (x − 1, y − 1) to (x + 2, y + 2) all have depth and none is an edge
+    // pixel: one smooth surface, which a sample there may interpolate without checking depths.
+    kSmoothBlock = 2,
+};
 
-    [[nodiscard]] std::size_t size() const { return pixels.size(); }
+struct SurfelSet {
+    // Per surfel, (x, y, z, radius) relative to `origin`, and a unit normal followed by the
+    // bits of the surfel's pixel index (y * width + x): the layouts of Embree's point buffers
+    // (strides of 16 bytes), padded at the end as Embree requires for shared buffers. The
+    // pixel index shares the normal's cache line, which the intersection has just read.
+    std::vector<float> centres;  // 4 floats per surfel
+    std::vector<float> normals;  // 4 floats per surfel
+    // Per pixel of the view, PixelFlag bits.
+    std::vector<std::uint8_t> pixel_flags;
+    Vec3d origin = Vec3d::Zero();
+    std::size_t count = 0;
+
+    [[nodiscard]] std::size_t size() const { return count; }
     [[nodiscard]] std::size_t bytes() const {
         return centres.capacity() * sizeof(float) + normals.capacity() * sizeof(float) +
-               pixels.capacity() * sizeof(std::uint32_t) + edge_pixels.capacity();
+               pixel_flags.capacity();
+    }
+    [[nodiscard]] std::uint32_t pixel(std::size_t i) const {
+        std::uint32_t index;
+        std::memcpy(&index, &normals[4 * i + 3], sizeof index);
+        return index;
     }
     [[nodiscard]] Vec3f centre(std::size_t i) const {
         return {centres[4 * i], centres[4 * i + 1], centres[4 * i + 2]};
     }
     [[nodiscard]] float radius(std::size_t i) const { return centres[4 * i + 3]; }
     [[nodiscard]] Vec3f normal(std::size_t i) const {
-        return {normals[3 * i], normals[3 * i + 1], normals[3 * i + 2]};
+        return {normals[4 * i], normals[4 * i + 1], normals[4 * i + 2]};
     }
 };
 

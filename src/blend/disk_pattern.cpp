@@ -16,7 +16,7 @@ std::vector<int> dominantCameras(const Camera& view, const std::vector<Camera>& 
     std::vector<Vec3d> centres, axes;
     for (const Camera& c : inputs) {
         centres.push_back(c.C - origin);
-        axes.push_back(c.axis());
+        axes.push_back(c.windowAxis());
     }
     std::vector<int> dominant(std::size_t(view.width) * view.height, -1);
     tbb::parallel_for(0, view.height, [&](int y) {

@@ -70,7 +70,10 @@ std::vector<int> camerasWithinWindow(const ViewCone& cone, const std::vector<Cam
     const auto consider = [&](int i) {
         const Camera& in = inputs[i];
         // Some ray must run the way the camera looks (dot(d, a) > 0).
-        if (angleBetween(cone.axis, in.axis()) >= kPi / 2 + cone.half_angle) return;
+        const Vec3d axis = in.windowAxis();
+        if (axis.squaredNorm() > 0 && angleBetween(cone.axis, axis) >= kPi / 2 + cone.half_angle) {
+            return;
+        }
         const Vec3d to_centre = in.C - cone.apex;
         const double distance = to_centre.norm();
         if (distance > radius) {
@@ -120,7 +123,7 @@ RadiusChoice chooseAutoRadius(const std::vector<Camera>& inputs, const std::vect
                     double best = std::numeric_limits<double>::infinity();
                     for (const Camera& in : inputs) {
                         if (!in.seesDirection(d)) continue;
-                        best = std::min(best, windowDistance(view.C, d, in.C, in.axis()));
+                        best = std::min(best, windowDistance(view.C, d, in.C, in.windowAxis()));
                     }
                     ++acc.rays;
                     if (std::isfinite(best)) {

@@ -81,7 +81,7 @@ double CoverageProbe::coveredFraction(const Vec3d& position) const {
         const Vec3d& d = m_directions[k];
         for (const int i : m_seeing[k]) {
             const Camera& c = m_cameras[i];
-            if (m_window.weight(position, d, c.C, c.axis()) > 0) {
+            if (m_window.weight(position, d, c.C, c.windowAxis()) > 0) {
                 ++covered;
                 break;
             }

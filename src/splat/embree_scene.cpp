@@ -46,7 +46,7 @@ SurfelScene::SurfelScene(const EmbreeDevice& device, SurfelSet surfels)
     rtcSetSharedGeometryBuffer(geometry, RTC_BUFFER_TYPE_VERTEX, 0, RTC_FORMAT_FLOAT4,
                                m_surfels.centres.data(), 0, 4 * sizeof(float), n);
     rtcSetSharedGeometryBuffer(geometry, RTC_BUFFER_TYPE_NORMAL, 0, RTC_FORMAT_FLOAT3,
-                               m_surfels.normals.data(), 0, 3 * sizeof(float), n);
+                               m_surfels.normals.data(), 0, 4 * sizeof(float), n);
     rtcCommitGeometry(geometry);
     rtcAttachGeometry(m_scene, geometry);
     rtcReleaseGeometry(geometry);

@@ -81,17 +81,53 @@ struct SurfaceSample {
     float confidence;  // bilinear share of pixels untouched by depth edges
 };
 
+// Bicubic colour and bilinear inverse depth at fraction (ax, ay) past pixel (x0, y0) of a view
+// whose 4 × 4 neighbourhood is one smooth surface.
+void sampleSmoothBlock(const View& view, int x0, int y0, double ax, double ay, SurfaceSample& out) {
+    double wx[4], wy[4];
+    catmullRom(ax, wx);
+    catmullRom(ay, wy);
+    double sum[3] = {0, 0, 0};
+    for (int j = 0; j < 4; ++j) {
+        const float* row = &view.color.pixels[view.color.index(x0 - 1, y0 - 1 + j)];
+        double line[3] = {0, 0, 0};
+        for (int i = 0; i < 4; ++i) {
+            for (int k = 0; k < 3; ++k) line[k] += wx[i] * row[3 * i + k];
+        }
+        for (int k = 0; k < 3; ++k) sum[k] += wy[j] * line[k];
+    }
+    for (int k = 0; k < 3; ++k) out.rgb[k] = float(std::max(0.0, sum[k]));
+    const Image& d = view.depth;
+    const double inverse = (1 - ay) * ((1 - ax) / d.at(x0, y0) + ax / d.at(x0 + 1, y0)) +
+                           ay * ((1 - ax) / d.at(x0, y0 + 1) + ax / d.at(x0 + 1, y0 + 1));
+    out.depth = 1 / inverse;
+    out.complete = true;
+    out.confidence = 1;
+}
+
 // Colour and depth of an input view at a continuous pixel, from the pixels that lie on the
 // plane of the hit surfel: bicubic (Catmull-Rom) when all 4 × 4 neighbours do, else bilinear
 // over those of the 2 × 2 that do; false when none does. Pixels touched by a depth edge mix
-// both sides' colours, hence the confidence.
-bool sampleOnSurface(const View& view, const std::vector<std::uint8_t>& edge_pixels,
-                     const Vec2d& px, const Vec3d& plane_point, const Vec3d& plane_normal,
+// both sides' colours, hence the confidence. `surfel` is the hit one of the view's surfels.
+bool sampleOnSurface(const View& view, const SurfelSet& surfels, unsigned surfel, const Vec2d& px,
                      float edge_threshold, SurfaceSample& out) {
     const Camera& cam = view.camera();
+    const std::vector<std::uint8_t>& flags = surfels.pixel_flags;
+    const std::uint32_t own_pixel = surfels.pixel(surfel);
     const double fx = px.x() - 0.5, fy = px.y() - 0.5;
     const int x0 = int(std::floor(fx)), y0 = int(std::floor(fy));
     const double ax = fx - x0, ay = fy - y0;
+    // A surfel within a smooth block lies on the block's surface: no depth needs checking.
+    const int own_x = int(own_pixel % std::uint32_t(cam.width));
+    const int own_y = int(own_pixel / std::uint32_t(cam.width));
+    if (x0 >= 0 && y0 >= 0 && x0 < cam.width && y0 < cam.height &&
+        (flags[std::size_t(y0) * cam.width + x0] & kSmoothBlock) && own_x >= x0 - 1 &&
+        own_x <= x0 + 2 && own_y >= y0 - 1 && own_y <= y0 + 2) {
+        sampleSmoothBlock(view, x0, y0, ax, ay, out);
+        return true;
+    }
+    const Vec3d plane_point = cam.toCamera(surfels.centre(surfel).cast<double>() + surfels.origin);
+    const Vec3d plane_normal = cam.R_wc.transpose() * surfels.normal(surfel).cast<double>();
     const double plane = plane_point.dot(plane_normal);
     const float own_depth = float(cam.depthOf(plane_point));
     // Which of the 4 × 4 pixels around (x0, y0) lie on the surfel's plane.
@@ -129,7 +165,7 @@ bool sampleOnSurface(const View& view, const std::vector<std::uint8_t>& edge_pix
         catmullRom(ax, wx);
         catmullRom(ay, wy);
     }
-    double sum[3] = {0, 0, 0}, depth = 0, total = 0, clean = 0, bilinear_total = 0;
+    double sum[3] = {0, 0, 0}, inverse_depth = 0, total = 0, clean = 0, bilinear_total = 0;
     for (int j = 0; j < 4; ++j) {
         for (int i = 0; i < 4; ++i) {
             if (!on[j][i]) continue;
@@ -137,20 +173,20 @@ bool sampleOnSurface(const View& view, const std::vector<std::uint8_t>& edge_pix
             const double w = wx[i] * wy[j];
             const float* c = &view.color.pixels[view.color.index(x_of[i], y)];
             for (int k = 0; k < 3; ++k) sum[k] += w * c[k];
-            // Inverse depth is affine across a plane's image, so it interpolates exactly there.
-            depth += w / view.depth.at(x_of[i], y);
             total += w;
             if ((i == 1 || i == 2) && (j == 1 || j == 2)) {
                 const double b = (i == 2 ? ax : 1 - ax) * (j == 2 ? ay : 1 - ay);
+                // Inverse depth is affine across a plane's image, so bilinear is exact there.
+                inverse_depth += b / view.depth.at(x_of[i], y);
                 bilinear_total += b;
-                if (!edge_pixels[std::size_t(y) * cam.width + x_of[i]]) clean += b;
+                if (!(flags[std::size_t(y) * cam.width + x_of[i]] & kEdgePixel)) clean += b;
             }
         }
     }
-    if (!(total > 0)) return false;
+    if (!(total > 0) || !(bilinear_total > 0)) return false;
     for (int k = 0; k < 3; ++k) out.rgb[k] = float(std::max(0.0, sum[k] / total));
-    out.depth = total / depth;
-    out.confidence = bilinear_total > 0 ? float(clean / bilinear_total) : 0.0f;
+    out.depth = bilinear_total / inverse_depth;
+    out.confidence = float(clean / bilinear_total);
     const auto negligible = [](double weight) { return weight < 1e-6; };
     out.complete = (on[1][1] || negligible((1 - ax) * (1 - ay))) &&
                    (on[1][2] || negligible(ax * (1 - ay))) &&
@@ -181,7 +217,7 @@ struct RayRenderer::Impl {
                 s.max_memory_bytes ? s.max_memory_bytes : defaultMemoryBudget()) {
         for (const Camera& c : cameras) {
             centres.push_back((c.C - origin).cast<float>());
-            axes.push_back(c.axis().cast<float>());
+            axes.push_back(c.windowAxis().cast<float>());
         }
         std::vector<int> by_name(cameras.size());
         std::iota(by_name.begin(), by_name.end(), 0);
@@ -197,14 +233,17 @@ struct RayRenderer::Impl {
         std::vector<int> candidates;                             // cameras the view can activate
         std::vector<std::shared_ptr<const SurfelScene>> scenes;  // aligned with candidates
         Vec3f origin_f;                                          // the view centre, rebased
+        std::vector<Vec3d> view_centres;  // the view centre in each candidate's camera frame
     };
 
     ViewContext begin(const Camera& view) const {
         ViewContext ctx{view,
                         camerasWithinWindow(viewCone(view), cameras, settings.blend.window.radius),
                         {},
-                        (view.C - origin).cast<float>()};
+                        (view.C - origin).cast<float>(),
+                        {}};
         ctx.scenes = cache.acquire(ctx.candidates);
+        for (int c : ctx.candidates) ctx.view_centres.push_back(cameras[c].toCamera(view.C));
         return ctx;
     }
 
@@ -323,17 +362,16 @@ struct RayRenderer::Impl {
         const View& input = light_field.views[c];
         const Camera& cam = cameras[c];
         const SurfelSet& surfels = ctx.scenes[hit.slot]->surfels();
-        const Vec3d plane_point = cam.toCamera(surfels.centre(hit.surfel).cast<double>() + origin);
-        const Vec3d plane_normal = cam.R_wc.transpose() * surfels.normal(hit.surfel).cast<double>();
         // The ray in the input camera's frame: o + t·dir.
-        const Vec3d o = cam.toCamera(ctx.view.C), dir = cam.R_wc.transpose() * d;
+        const Vec3d& o = ctx.view_centres[hit.slot];
+        const Vec3d dir = cam.R_wc.transpose() * d;
         // Colour where the disc was hit blends best across cameras (measured); depth moves on
         // to the depth map, one step along the ray (exact on planes and at the camera's own
         // pixel centres, within 1e-4 on curved surfaces).
         SurfaceSample sample;
         const auto px = cam.projectCamera(o + double(hit.t) * dir);
-        if (px && sampleOnSurface(input, surfels.edge_pixels, *px, plane_point, plane_normal,
-                                  settings.surfels.edge_threshold, sample)) {
+        if (px && sampleOnSurface(input, surfels, hit.surfel, *px, settings.surfels.edge_threshold,
+                                  sample)) {
             std::copy(sample.rgb, sample.rgb + 3, rgb);
             // Beside a missing neighbour the depth would be extrapolated: the disc is better.
             const double refined =
@@ -344,10 +382,10 @@ struct RayRenderer::Impl {
             }
             return sample.confidence;
         }
-        const std::uint32_t own_pixel = surfels.pixels[hit.surfel];
+        const std::uint32_t own_pixel = surfels.pixel(hit.surfel);
         const float* own = &input.color.pixels[3 * std::size_t(own_pixel)];
         std::copy(own, own + 3, rgb);
-        return surfels.edge_pixels[own_pixel] ? 0.0f : 1.0f;
+        return (surfels.pixel_flags[own_pixel] & kEdgePixel) ? 0.0f : 1.0f;
     }
 
     // The t at which o + t·dir (camera frame) has the given depth-map value.

@@ -5,6 +5,7 @@
 #include <algorithm>
 #include <array>
 #include <cmath>
+#include <cstring>
 #include <limits>
 #include <optional>
 
@@ -107,6 +108,23 @@ double circumradius(const Vec3d& centre, const std::array<Vec3d, 4>& corners) {
     return radius;
 }
 
+// Sets kSmoothBlock where all 4 × 4 pixels around a pixel have depth and no edge flag.
+void markSmoothBlocks(const ViewGeometry& geometry, int w, int h,
+                      std::vector<std::uint8_t>& flags) {
+    const auto smooth = [&](int x, int y) {
+        return geometry.valid(x, y) && !(flags[std::size_t(y) * w + x] & kEdgePixel);
+    };
+    tbb::parallel_for(1, h - 2, [&](int y) {
+        for (int x = 1; x < w - 2; ++x) {
+            bool all = true;
+            for (int j = -1; j <= 2 && all; ++j) {
+                for (int i = -1; i <= 2 && all; ++i) all = smooth(x + i, y + j);
+            }
+            if (all) flags[std::size_t(y) * w + x] |= kSmoothBlock;
+        }
+    });
+}
+
 }  // namespace
 
 SurfelSet buildSurfels(const View& view, const Vec3d& origin, const SurfelSettings& settings) {
@@ -126,9 +144,9 @@ SurfelSet buildSurfels(const View& view, const Vec3d& origin, const SurfelSettin
     set.origin = origin;
     // Embree reads shared buffers 16 bytes at a time: pad past the last element.
     set.centres.assign(4 * n + 4, 0.0f);
-    set.normals.assign(3 * n + 4, 0.0f);
-    set.pixels.resize(n);
-    set.edge_pixels.assign(std::size_t(w) * h, 0);
+    set.normals.assign(4 * n + 4, 0.0f);
+    set.count = n;
+    set.pixel_flags.assign(std::size_t(w) * h, 0);
 
     const Mat3d R = cam.R_wc;
     const Vec3d C = cam.C - origin;
@@ -175,13 +193,17 @@ SurfelSet buildSurfels(const View& view, const Vec3d& origin, const SurfelSettin
             float* c = &set.centres[4 * std::size_t(slot)];
             c[0] = float(centre.x()), c[1] = float(centre.y()), c[2] = float(centre.z());
             c[3] = float(radius);
-            float* nn = &set.normals[3 * std::size_t(slot)];
+            float* nn = &set.normals[4 * std::size_t(slot)];
             nn[0] = float(n_world.x()), nn[1] = float(n_world.y()), nn[2] = float(n_world.z());
-            set.pixels[slot] = std::uint32_t(y) * std::uint32_t(w) + std::uint32_t(x);
-            set.edge_pixels[set.pixels[slot]] = geometry.touchesEdge(x, y, settings.edge_threshold);
+            const std::uint32_t pixel = std::uint32_t(y) * std::uint32_t(w) + std::uint32_t(x);
+            std::memcpy(&nn[3], &pixel, sizeof pixel);
+            if (geometry.touchesEdge(x, y, settings.edge_threshold)) {
+                set.pixel_flags[pixel] = kEdgePixel;
+            }
             ++slot;
         }
     });
+    markSmoothBlocks(geometry, w, h, set.pixel_flags);
     return set;
 }
 

@@ -166,7 +166,8 @@ Film ForwardWarper::render(const Camera& view) const {
         const Camera& in = src.view->camera();
         const float* depth_row = src.view->depth.row(y);
         const float* color_row = src.view->color.row(y);
-        const Vec3d disk_centre = Vec3d::Zero(), disk_axis(0, 0, 1);
+        const Vec3d disk_centre = Vec3d::Zero();
+        const Vec3d disk_axis = in.R_wc.transpose() * in.windowAxis();
         for (int x = 0; x < in.width; ++x) {
             const float z = depth_row[x];
             if (!isValidDepth(z)) continue;  // 0 from the loader; NaN, Inf and the like in memory

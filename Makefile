@@ -12,8 +12,10 @@ ASAN_BUILD ?= build-asan
 FUZZ_BUILD ?= build-fuzz
 FUZZ_SECONDS ?= 60
 JOBS ?= $(shell nproc)
-# ctest arguments of the sanitizer run, e.g. ASAN_CTEST_ARGS='-E Classroom' to leave tests out.
-ASAN_CTEST_ARGS ?=
+# Tests the sanitizer run leaves out (a ctest regular expression). The mpirun test is left out
+# by default: LeakSanitizer reports Open MPI's own allocations (made in plugins it unloads
+# before exit, so no suppression can name them).
+ASAN_EXCLUDE ?= MpiRanks
 
 .PHONY: all deps configure build test test-asan fuzz demo bench bench-results format clean
 
@@ -36,7 +38,7 @@ test-asan: deps
 	@cmake -S . -B $(ASAN_BUILD) -G Ninja -DCMAKE_BUILD_TYPE=RelWithDebInfo -DODIBR_SANITIZE=ON \
 	  -DODIBR_BUILD_BENCH=OFF > /dev/null
 	@cmake --build $(ASAN_BUILD) -j $(JOBS)
-	@ctest --test-dir $(ASAN_BUILD) --output-on-failure -j $(JOBS) $(ASAN_CTEST_ARGS)
+	@ctest --test-dir $(ASAN_BUILD) --output-on-failure -j $(JOBS) -E '$(ASAN_EXCLUDE)'
 
 fuzz:
 	@./scripts/install-deps.sh fuzz

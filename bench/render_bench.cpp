@@ -184,28 +184,6 @@ Loaded loadSource(const SourceArgs& a) {
     return out;
 }
 
-// "512M", "8G", "1.5G" or plain bytes; "" is 0 (the renderer's default budget).
-std::size_t parseBytes(const std::string& text) {
-    if (text.empty()) return 0;
-    std::size_t used = 0;
-    double value = -1;
-    try {
-        value = std::stod(text, &used);
-    } catch (const std::exception&) {
-        used = 0;
-    }
-    const std::string unit = text.substr(used);
-    const double scale = unit.empty()  ? 1.0
-                         : unit == "K" ? 1024.0
-                         : unit == "M" ? kMiB
-                         : unit == "G" ? kMiB * 1024
-                                       : -1.0;
-    if (used == 0 || scale < 0 || !(value > 0) || !std::isfinite(value)) {
-        throw Error("", "--max-memory", text, "expected a size such as 512M or 8G");
-    }
-    return std::size_t(value * scale);
-}
-
 // --- One setting in a process of its own -------------------------------------------------------
 
 struct RunArgs {
@@ -219,7 +197,7 @@ json runOne(const RunArgs& a) {
     const Loaded data = loadSource(a.source);
     RunOptions options;
     options.repeats = a.repeats;
-    options.max_memory_bytes = parseBytes(a.max_memory);
+    options.max_memory_bytes = parseMemorySize(a.max_memory);
     const SettingRun run =
         setting.inputs > 0
             ? runSettingPerView(data.light_field, data.views, data.truths(), setting, options)

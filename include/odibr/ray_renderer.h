@@ -10,6 +10,7 @@
 
 #include <cstddef>
 #include <memory>
+#include <string>
 
 #include "odibr/lightfield.h"
 #include "odibr/renderer.h"
@@ -29,6 +30,10 @@ struct RaySettings {
 
 // A share of physical memory that leaves room for images and the rest of the process.
 [[nodiscard]] std::size_t defaultMemoryBudget();
+
+// A --max-memory value: "512M", "8G", "1.5G" (binary units) or plain bytes; "" is 0 (the
+// default budget).
+[[nodiscard]] std::size_t parseMemorySize(const std::string& text);
 
 struct RayStats {
     std::size_t rays = 0;         // primary rays

@@ -1,8 +1,6 @@
 // odibr extend LIGHTFIELD --volume SPEC --max-dist D --out DIR: renders extension cameras
 // through a volume into a light field; resumable, shardable, and shared across MPI ranks.
 
-#include <tbb/global_control.h>
-
 #include <cmath>
 #include <cstdio>
 #include <memory>
@@ -70,15 +68,7 @@ ExtendOptions optionsOf(const ExtendArgs& args) {
 int runExtend(const ExtendArgs& args) {
     if (args.merge) return runMerge(args);
     installInterruptHandlers();
-    if (args.threads < 0) {
-        throw Error("", "--threads", std::to_string(args.threads),
-                    "expected 0 (all cores) or more");
-    }
-    std::unique_ptr<tbb::global_control> threads;
-    if (args.threads > 0) {
-        threads = std::make_unique<tbb::global_control>(
-            tbb::global_control::max_allowed_parallelism, std::size_t(args.threads));
-    }
+    const auto threads = limitThreads(args.threads);
     ExtendOptions options = optionsOf(args);
     options.on_plan = [](const ExtendPlan& p) {
         std::printf(

@@ -1,7 +1,5 @@
 // odibr play EXTENDED_LF --poses TRACE.csv --k K --out DIR: the player's step, offline.
 
-#include <tbb/global_control.h>
-
 #include <cmath>
 #include <cstdio>
 #include <filesystem>
@@ -50,15 +48,7 @@ std::string frameName(std::size_t i) {
 }
 
 int runPlay(const PlayArgs& args) {
-    if (args.threads < 0) {
-        throw Error("", "--threads", std::to_string(args.threads),
-                    "expected 0 (all cores) or more");
-    }
-    std::unique_ptr<tbb::global_control> threads;
-    if (args.threads > 0) {
-        threads = std::make_unique<tbb::global_control>(
-            tbb::global_control::max_allowed_parallelism, std::size_t(args.threads));
-    }
+    const auto threads = limitThreads(args.threads);
     if (args.method != "ray" && args.method != "warp") {
         throw Error("", "--method", args.method, "expected ray or warp");
     }

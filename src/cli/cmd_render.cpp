@@ -1,7 +1,5 @@
 // odibr render LIGHTFIELD --views VIEWS.json --out DIR: renders virtual views.
 
-#include <tbb/global_control.h>
-
 #include <chrono>
 #include <cmath>
 #include <cstdio>
@@ -53,28 +51,6 @@ bool parseDebug(const std::string& text) {
     return disk_pattern;
 }
 
-// "512M", "8G", "1.5G" or plain bytes → bytes; "" → 0 (the default budget).
-std::size_t parseBytes(const std::string& text) {
-    if (text.empty()) return 0;
-    std::size_t used = 0;
-    double value = -1;
-    try {
-        value = std::stod(text, &used);
-    } catch (const std::exception&) {
-        used = 0;
-    }
-    const std::string unit = text.substr(used);
-    const double scale = unit.empty()  ? 1.0
-                         : unit == "K" ? 1024.0
-                         : unit == "M" ? 1024.0 * 1024
-                         : unit == "G" ? 1024.0 * 1024 * 1024
-                                       : -1.0;
-    if (used == 0 || scale < 0 || !(value > 0) || !std::isfinite(value)) {
-        throw Error("", "--max-memory", text, "expected a size such as 512M or 8G");
-    }
-    return std::size_t(value * scale);
-}
-
 double secondsSince(std::chrono::steady_clock::time_point start) {
     return std::chrono::duration<double>(std::chrono::steady_clock::now() - start).count();
 }
@@ -107,19 +83,11 @@ std::vector<CameraEntry> cubemapFacesOf(const std::vector<CameraEntry>& views) {
 
 int runRender(const RenderArgs& args) {
     installInterruptHandlers();
-    if (args.threads < 0) {
-        throw Error("", "--threads", std::to_string(args.threads),
-                    "expected 0 (all cores) or more");
-    }
-    std::unique_ptr<tbb::global_control> threads;
-    if (args.threads > 0) {
-        threads = std::make_unique<tbb::global_control>(
-            tbb::global_control::max_allowed_parallelism, std::size_t(args.threads));
-    }
+    const auto threads = limitThreads(args.threads);
     if (args.method != "warp" && args.method != "ray") {
         throw Error("", "--method", args.method, "expected ray or warp");
     }
-    const std::size_t max_memory = parseBytes(args.max_memory);
+    const std::size_t max_memory = parseMemorySize(args.max_memory);
     if (!(args.zband >= 0) || !std::isfinite(args.zband)) {
         throw Error("", "--zband", std::to_string(args.zband), "expected a finite number >= 0");
     }

@@ -1,14 +1,13 @@
 // odibr synth --scene NAME --rig SPEC --res N --out DIR: renders an exact synthetic light
 // field (colour and depth of every rig camera) and its ground-truth views in DIR/gt.
 
-#include <tbb/global_control.h>
-
 #include <cstdio>
 #include <memory>
 
 #include "commands.h"
 #include "odibr/error.h"
 #include "odibr/synth.h"
+#include "options.h"
 
 namespace odibr::cli {
 
@@ -27,11 +26,7 @@ void printStats(const char* what, const SynthStats& s, const std::string& dir) {
 }
 
 int runSynth(const SynthArgs& args) {
-    std::unique_ptr<tbb::global_control> threads;
-    if (args.threads > 0) {
-        threads = std::make_unique<tbb::global_control>(
-            tbb::global_control::max_allowed_parallelism, std::size_t(args.threads));
-    }
+    const auto threads = limitThreads(args.threads);
     // Everything that can fail on bad input happens before OUT is touched.
     const SynthScene scene = makeScene(args.scene);
     if (args.samples < 1) {

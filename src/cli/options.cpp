@@ -7,6 +7,15 @@
 
 namespace odibr::cli {
 
+std::unique_ptr<tbb::global_control> limitThreads(int threads) {
+    if (threads < 0) {
+        throw Error("", "--threads", std::to_string(threads), "expected 0 (all cores) or more");
+    }
+    if (threads == 0) return nullptr;
+    return std::make_unique<tbb::global_control>(tbb::global_control::max_allowed_parallelism,
+                                                 std::size_t(threads));
+}
+
 std::vector<std::string> splitList(const std::string& text) {
     std::vector<std::string> items;
     std::stringstream in(text);

@@ -1,6 +1,9 @@
 #pragma once
 // Parsing of option values shared by several subcommands.
 
+#include <tbb/global_control.h>
+
+#include <memory>
 #include <string>
 #include <vector>
 
@@ -11,5 +14,9 @@ namespace odibr::cli {
 
 // "auto" → 0 (meaning: choose), else a positive number of metres.
 [[nodiscard]] double parseRadius(const std::string& text);
+
+// --threads N: a limit on TBB's workers while the returned object lives; 0 = all cores (no
+// limit, null); negative values are refused.
+[[nodiscard]] std::unique_ptr<tbb::global_control> limitThreads(int threads);
 
 }  // namespace odibr::cli

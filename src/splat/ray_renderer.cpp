@@ -9,10 +9,32 @@
 #include <numeric>
 
 #include "embree_scene.h"
+#include "odibr/error.h"
 #include "odibr/interrupt.h"
 #include "scene_cache.h"
 
 namespace odibr {
+
+std::size_t parseMemorySize(const std::string& text) {
+    if (text.empty()) return 0;
+    std::size_t used = 0;
+    double value = -1;
+    try {
+        value = std::stod(text, &used);
+    } catch (const std::exception&) {
+        used = 0;
+    }
+    const std::string unit = text.substr(used);
+    const double scale = unit.empty()  ? 1.0
+                         : unit == "K" ? 1024.0
+                         : unit == "M" ? 1024.0 * 1024
+                         : unit == "G" ? 1024.0 * 1024 * 1024
+                                       : -1.0;
+    if (used == 0 || scale < 0 || !(value > 0) || !std::isfinite(value)) {
+        throw Error("", "--max-memory", text, "expected a size such as 512M or 8G");
+    }
+    return std::size_t(value * scale);
+}
 
 std::size_t defaultMemoryBudget() {
     const long pages = ::sysconf(_SC_PHYS_PAGES), page = ::sysconf(_SC_PAGE_SIZE);

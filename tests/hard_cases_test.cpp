@@ -35,6 +35,7 @@ namespace {
 namespace fs = std::filesystem;
 using test::runOdibr;
 using test::ScratchDir;
+using test::synthLightField;
 
 // ---- Scenes, light fields and renders -------------------------------------------------------
 
@@ -78,20 +79,6 @@ std::vector<Camera> frontRig(const CameraSettings& settings, double spacing = 0.
 Camera perspectiveView(const CameraSettings& settings, const Vec3d& centre,
                        const YawPitchRoll& angles) {
     return makeCamera(settings, "view", centre, worldFromCameraFromMpeg(angles));
-}
-
-// A light field rendered in memory by the exact synthetic tracer.
-LightField synthLightField(const SynthScene& scene, const std::vector<Camera>& cameras,
-                           int samples = 2) {
-    LightField lf;
-    for (const Camera& c : cameras) {
-        View v;
-        v.entry.camera = c;
-        renderView(scene, c, samples, v.color, v.depth);
-        for (float z : v.depth.pixels) v.invalid_depth += z == 0;
-        lf.views.push_back(std::move(v));
-    }
-    return lf;
 }
 
 struct Truth {

@@ -20,6 +20,8 @@
 namespace odibr {
 namespace {
 
+using test::synthLightField;
+
 const std::filesystem::path kSample =
     std::filesystem::path(ODIBR_SOURCE_DIR) / "data" / "classroom_front";
 
@@ -52,20 +54,6 @@ double maxRelativeDepthError(const Film& film, const Image& truth) {
         worst = std::max(worst, e);
     }
     return worst;
-}
-
-// A light field rendered in memory by the exact synthetic tracer.
-LightField synthLightField(const SynthScene& scene, const std::vector<Camera>& cameras,
-                           int samples) {
-    LightField lf;
-    for (const Camera& c : cameras) {
-        View v;
-        v.entry.camera = c;
-        renderView(scene, c, samples, v.color, v.depth);
-        for (float z : v.depth.pixels) v.invalid_depth += z == 0;
-        lf.views.push_back(std::move(v));
-    }
-    return lf;
 }
 
 class IdentityTest : public ::testing::TestWithParam<std::string> {};

@@ -50,4 +50,17 @@ std::string readText(const fs::path& file) {
     return text.str();
 }
 
+LightField synthLightField(const SynthScene& scene, const std::vector<Camera>& cameras,
+                           int samples) {
+    LightField lf;
+    for (const Camera& c : cameras) {
+        View v;
+        v.entry.camera = c;
+        renderView(scene, c, samples, v.color, v.depth);
+        for (float z : v.depth.pixels) v.invalid_depth += z == 0;
+        lf.views.push_back(std::move(v));
+    }
+    return lf;
+}
+
 }  // namespace odibr::test

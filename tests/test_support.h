@@ -5,6 +5,10 @@
 
 #include <filesystem>
 #include <string>
+#include <vector>
+
+#include "odibr/lightfield.h"
+#include "odibr/synth.h"
 
 namespace odibr::test {
 
@@ -34,6 +38,11 @@ struct CliResult {
 };
 // Runs the odibr binary with the given argument string (shell syntax).
 CliResult runOdibr(const std::string& arguments);
+
+// A light field rendered in memory by the exact synthetic tracer (linear float colour, exact
+// depth).
+LightField synthLightField(const SynthScene& scene, const std::vector<Camera>& cameras,
+                           int samples = 2);
 
 void writeText(const std::filesystem::path& file, const std::string& text);
 std::string readText(const std::filesystem::path& file);

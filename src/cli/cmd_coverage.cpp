@@ -37,12 +37,7 @@ std::vector<Camera> sourceCameras(const CoverageArgs& args) {
         return cameras;
     }
     const RigSpec spec = parseRigSpec(args.source, "LIGHTFIELD_OR_RIG");
-    CameraSettings settings;
-    settings.projection = parseProjection(args.projection, "--projection");
-    const Resolution res = parseResolution(args.res, settings.projection, "--res");
-    settings.width = res.width;
-    settings.height = res.height;
-    settings.fov_deg = args.fov;
+    const CameraSettings settings = cameraSettingsOf(args.projection, args.res, args.fov);
     return makeRig(spec, settings);
 }
 

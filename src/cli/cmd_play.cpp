@@ -32,12 +32,7 @@ struct PlayArgs {
 // The virtual camera's model: the first camera of a JSON file, or one from the options.
 Camera viewModel(const PlayArgs& args) {
     if (!args.camera.empty()) return readCameraList(args.camera).cameras.front().camera;
-    CameraSettings settings;
-    settings.projection = parseProjection(args.projection, "--projection");
-    const Resolution res = parseResolution(args.res, settings.projection, "--res");
-    settings.width = res.width;
-    settings.height = res.height;
-    settings.fov_deg = args.fov;
+    const CameraSettings settings = cameraSettingsOf(args.projection, args.res, args.fov);
     return makeCamera(settings, "view", Vec3d::Zero(), Mat3d::Identity());
 }
 

@@ -8,6 +8,7 @@
 #include "odibr/camera_json.h"
 #include "odibr/lightfield.h"
 #include "odibr/rig.h"
+#include "options.h"
 
 namespace odibr::cli {
 
@@ -29,12 +30,7 @@ int runRig(const RigArgs& args) {
         std::accumulate(std::next(args.spec.begin()), args.spec.end(), args.spec.front(),
                         [](const std::string& a, const std::string& b) { return a + ":" + b; });
     const RigSpec spec = parseRigSpec(text, "SPEC");
-    CameraSettings settings;
-    settings.projection = parseProjection(args.projection, "--projection");
-    const Resolution res = parseResolution(args.res, settings.projection, "--res");
-    settings.width = res.width;
-    settings.height = res.height;
-    settings.fov_deg = args.fov;
+    CameraSettings settings = cameraSettingsOf(args.projection, args.res, args.fov);
     settings.depth_near = args.depth_range[0];
     settings.depth_far = args.depth_range[1];
     const Vec3d centre(args.centre[0], args.centre[1], args.centre[2]);

@@ -32,12 +32,7 @@ int runSynth(const SynthArgs& args) {
     if (args.samples < 1) {
         throw Error("", "--samples", std::to_string(args.samples), "expected >= 1");
     }
-    CameraSettings settings;
-    settings.projection = parseProjection(args.projection, "--projection");
-    const Resolution res = parseResolution(args.res, settings.projection, "--res");
-    settings.width = res.width;
-    settings.height = res.height;
-    settings.fov_deg = args.fov;
+    CameraSettings settings = cameraSettingsOf(args.projection, args.res, args.fov);
     const RigSpec spec = parseRigSpec(args.rig, "--rig");
     const std::vector<Camera> rig = makeRig(spec, settings);
     const std::vector<Camera> gt = gtViews(args.gt, rig, settings);

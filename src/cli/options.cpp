@@ -7,6 +7,17 @@
 
 namespace odibr::cli {
 
+CameraSettings cameraSettingsOf(const std::string& projection, const std::string& resolution,
+                                double fov_deg) {
+    CameraSettings settings;
+    settings.projection = parseProjection(projection, "--projection");
+    const Resolution res = parseResolution(resolution, settings.projection, "--res");
+    settings.width = res.width;
+    settings.height = res.height;
+    settings.fov_deg = fov_deg;
+    return settings;
+}
+
 std::unique_ptr<tbb::global_control> limitThreads(int threads) {
     if (threads < 0) {
         throw Error("", "--threads", std::to_string(threads), "expected 0 (all cores) or more");

@@ -52,7 +52,15 @@ if(MPI_CXX_FOUND)
   target_link_libraries(odibr_lib PRIVATE MPI::MPI_CXX)
 endif()
 
+# The command line's option parsing (flag values, flag names in errors), shared with the
+# bench programs and tested by the suite.
+add_library(odibr_cli_options STATIC src/cli/options.cpp)
+target_include_directories(odibr_cli_options PUBLIC src/cli)
+target_compile_options(odibr_cli_options PRIVATE ${ODIBR_WARNINGS})
+target_link_libraries(odibr_cli_options PUBLIC odibr_lib)
+
 file(GLOB ODIBR_CLI_SOURCES CONFIGURE_DEPENDS src/cli/*.cpp)
+list(FILTER ODIBR_CLI_SOURCES EXCLUDE REGEX "/src/cli/options\\.cpp$")
 add_executable(odibr ${ODIBR_CLI_SOURCES})
 if(ODIBR_SANITIZE)
   # The sanitizers' options, built in (see the file); the leak suppressions cover third-party
@@ -63,7 +71,8 @@ if(ODIBR_SANITIZE)
   target_sources(odibr PRIVATE ${ODIBR_SANITIZER_OPTIONS})
 endif()
 target_compile_options(odibr PRIVATE ${ODIBR_WARNINGS})
-target_link_libraries(odibr PRIVATE odibr_lib CLI11::CLI11 nlohmann_json::nlohmann_json)
+target_link_libraries(odibr PRIVATE odibr_lib odibr_cli_options CLI11::CLI11
+                                    nlohmann_json::nlohmann_json)
 # The binary lives at build/odibr whatever the generator.
 set_target_properties(odibr PROPERTIES RUNTIME_OUTPUT_DIRECTORY ${CMAKE_BINARY_DIR})
 
@@ -77,7 +86,7 @@ if(ODIBR_BUILD_TESTS)
   endif()
   target_compile_options(odibr_tests PRIVATE ${ODIBR_WARNINGS})
   target_include_directories(odibr_tests PRIVATE src tests)
-  target_link_libraries(odibr_tests PRIVATE odibr_lib GTest::gtest GTest::gtest_main
+  target_link_libraries(odibr_tests PRIVATE odibr_lib odibr_cli_options GTest::gtest GTest::gtest_main
                                             nlohmann_json::nlohmann_json PkgConfig::OIIO)
   target_compile_definitions(odibr_tests PRIVATE
     ODIBR_SOURCE_DIR="${CMAKE_SOURCE_DIR}"
@@ -102,7 +111,9 @@ if(ODIBR_BUILD_BENCH)
     add_library(odibr_bench_support STATIC bench/bench_support.cpp)
     target_compile_options(odibr_bench_support PRIVATE ${ODIBR_WARNINGS})
     target_compile_definitions(odibr_bench_support PRIVATE ODIBR_SOURCE_DIR="${CMAKE_SOURCE_DIR}")
-    target_link_libraries(odibr_bench_support PUBLIC odibr_lib nlohmann_json::nlohmann_json)
+    target_link_libraries(odibr_bench_support PUBLIC odibr_lib odibr_cli_options
+                                                nlohmann_json::nlohmann_json)
+    target_include_directories(odibr_bench_support PUBLIC src)
 
     add_executable(odibr_bench ${ODIBR_BENCH_SOURCES})
     target_compile_options(odibr_bench PRIVATE ${ODIBR_WARNINGS})

@@ -20,6 +20,7 @@
 #include "odibr/error.h"
 #include "odibr/image_io.h"
 #include "odibr/metrics.h"
+#include "options.h"
 
 #ifndef ODIBR_SOURCE_DIR
 #define ODIBR_SOURCE_DIR "."
@@ -28,6 +29,9 @@
 namespace odibr::bench {
 
 namespace fs = std::filesystem;
+using cli::parseFalloff;
+using cli::parseMemorySize;
+using cli::parseRounding;
 
 // --- Data --------------------------------------------------------------------------------------
 
@@ -369,18 +373,20 @@ SettingRun runSetting(const LightField& light_field, const std::vector<Camera>& 
     blend.window.radius = run.radius.radius;
     std::unique_ptr<Renderer> renderer;
     const RayRenderer* ray = nullptr;
+    // The caller keeps the light field alive for the run: shared without ownership.
+    const std::shared_ptr<const LightField> shared(std::shared_ptr<void>(), &light_field);
     Stopwatch build_clock;
     if (setting.isRay()) {
         RaySettings rs;
         rs.blend = blend;
         rs.max_memory_bytes = options.max_memory_bytes;
         rs.edge_samples_per_axis = setting.edge_samples;
-        auto r = std::make_unique<RayRenderer>(light_field, rs);
+        auto r = std::make_unique<RayRenderer>(shared, rs);
         r->prepare(views);
         ray = r.get();
         renderer = std::move(r);
     } else {
-        renderer = std::make_unique<ForwardWarper>(light_field, blend, setting.rounding);
+        renderer = std::make_unique<ForwardWarper>(shared, blend, setting.rounding);
     }
     run.build_seconds = build_clock.seconds();
 
@@ -397,14 +403,14 @@ SettingRun runSetting(const LightField& light_field, const std::vector<Camera>& 
         for (std::size_t i = 0; i < views.size(); ++i) {
             ViewRun& out = run.views[i];
             if (ray && options.trace) {
-                const RayStats before = ray->stats();
+                const RenderStats before = ray->stats();
                 const double cpu = cpuSeconds();
                 Stopwatch clock;
                 const std::size_t hits = ray->traceOnly(views[i]);
                 out.trace_seconds = std::min(out.trace_seconds, clock.seconds());
                 out.trace_cpu_seconds = std::min(out.trace_cpu_seconds, cpuSeconds() - cpu);
                 if (rep == 0) {
-                    const RayStats after = ray->stats();
+                    const RenderStats after = ray->stats();
                     run.rays += after.rays - before.rays;
                     run.queries += after.camera_rays - before.camera_rays;
                 }

@@ -13,10 +13,10 @@
 
 #include "odibr/disk_window.h"
 #include "odibr/film.h"
-#include "odibr/forward_warper.h"
 #include "odibr/lightfield.h"
-#include "odibr/ray_renderer.h"
 #include "odibr/synth.h"
+#include "ray/ray_renderer.h"
+#include "warp/forward_warper.h"
 
 namespace odibr::bench {
 
@@ -140,7 +140,7 @@ struct SettingRun {
     std::vector<ViewRun> views;
     // Ray only, from the trace-only passes over every view: primary rays and first-hit queries.
     std::size_t rays = 0, queries = 0;
-    RayStats stats;
+    RenderStats stats;
     int threads = 0;
 
     [[nodiscard]] double secondsPerView() const;

@@ -13,13 +13,13 @@
 #include <memory>
 
 #include "bench_support.h"
-#include "odibr/surfels.h"
+#include "ray/surfels.h"
 
 namespace odibr::bench {
 namespace {
 
 struct Sample {
-    LightField light_field;
+    std::shared_ptr<const LightField> light_field;
     Camera view;
     Vec3d origin;
     double radius = 0;  // auto radius (gaussian) for the view
@@ -28,8 +28,8 @@ struct Sample {
 Sample loadSample() {
     Sample out;
     const auto dir = findLightField("ODIBR_BENCH_LIGHTFIELD", {"data/classroom_front"});
-    out.light_field = loadLightField(dir);
-    const std::vector<Camera> cameras = out.light_field.cameras();
+    out.light_field = std::make_shared<const LightField>(loadLightField(dir));
+    const std::vector<Camera> cameras = out.light_field->cameras();
     out.origin = rigCentre(cameras);
     if (const auto gt = gtFolderOf(dir)) {
         out.view = readCameraList(cameraFileOf(*gt)).cameras.front().camera;
@@ -40,7 +40,7 @@ Sample loadSample() {
     }
     out.radius = chooseAutoRadius(cameras, {out.view}, Falloff::Gaussian).radius;
     std::fprintf(stderr, "light field %s: %zu views, view %s %dx%d, radius %.4f m\n",
-                 dir.string().c_str(), out.light_field.views.size(), out.view.name.c_str(),
+                 dir.string().c_str(), out.light_field->views.size(), out.view.name.c_str(),
                  out.view.width, out.view.height, out.radius);
     return out;
 }
@@ -98,7 +98,7 @@ void perViewCounters(benchmark::State& state) {
 
 // Surfels of one input view (centres, normals, radii, edge map).
 void BM_BuildSurfels(benchmark::State& state) {
-    const View& view = sample().light_field.views.front();
+    const View& view = sample().light_field->views.front();
     std::size_t surfels = 0, bytes = 0;
     ProcessCpu cpu(state);
     for (auto _ : state) {
@@ -117,8 +117,8 @@ BENCHMARK(BM_BuildSurfels)->Unit(benchmark::kMillisecond)->UseRealTime()->MinTim
 // Every input's surfel scene (surfels and Embree BVH), as a renderer builds them for views
 // that activate all of them; includes creating the Embree device.
 void BM_SceneBuild(benchmark::State& state) {
-    const std::vector<Camera> all = sample().light_field.cameras();
-    RayStats stats;
+    const std::vector<Camera> all = sample().light_field->cameras();
+    RenderStats stats;
     ProcessCpu cpu(state);
     for (auto _ : state) {
         RayRenderer renderer(sample().light_field, raySettings(3));
@@ -136,7 +136,7 @@ BENCHMARK(BM_SceneBuild)->Unit(benchmark::kMillisecond)->UseRealTime()->MinTime(
 
 // The auto radius: median spacing and the coverage check on a sample of the view's rays.
 void BM_AutoRadius(benchmark::State& state) {
-    const std::vector<Camera> cameras = sample().light_field.cameras();
+    const std::vector<Camera> cameras = sample().light_field->cameras();
     ProcessCpu cpu(state);
     for (auto _ : state) {
         benchmark::DoNotOptimize(
@@ -149,11 +149,11 @@ BENCHMARK(BM_AutoRadius)->Unit(benchmark::kMillisecond)->UseRealTime()->MinTime(
 // The first-hit queries of a render alone: active cameras per ray and one Embree query each.
 void BM_TraceOnly(benchmark::State& state) {
     const RayRenderer& renderer = preparedRenderer(1);
-    const RayStats before = renderer.stats();
+    const RenderStats before = renderer.stats();
     ProcessCpu cpu(state);
     for (auto _ : state) benchmark::DoNotOptimize(renderer.traceOnly(sample().view));
     cpu.stop();
-    const RayStats after = renderer.stats();
+    const RenderStats after = renderer.stats();
     const double rays = double(after.rays - before.rays);
     const double queries = double(after.camera_rays - before.camera_rays);
     perViewCounters(state);
@@ -197,7 +197,7 @@ void BM_ForwardWarp(benchmark::State& state) {
     state.SetLabel(roundingName(rounding));
     perViewCounters(state);
     std::size_t input_pixels = 0;
-    for (const View& v : sample().light_field.views) input_pixels += v.depth.pixelCount();
+    for (const View& v : sample().light_field->views) input_pixels += v.depth.pixelCount();
     state.counters["rig_px/s"] =
         benchmark::Counter(double(input_pixels), benchmark::Counter::kIsIterationInvariantRate);
 }

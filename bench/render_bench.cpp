@@ -27,6 +27,7 @@
 #include "bench_support.h"
 #include "odibr/error.h"
 #include "odibr/rig.h"
+#include "options.h"
 
 extern char** environ;
 
@@ -34,6 +35,9 @@ namespace odibr::bench {
 namespace {
 
 namespace fs = std::filesystem;
+using cli::parseFalloff;
+using cli::parseMemorySize;
+using cli::parseRounding;
 using nlohmann::json;
 
 constexpr double kMiB = 1024.0 * 1024.0;

@@ -19,15 +19,15 @@
 #include "odibr/camera_convert.h"
 #include "odibr/camera_json.h"
 #include "odibr/depth_codec.h"
-#include "odibr/forward_warper.h"
 #include "odibr/image_io.h"
 #include "odibr/lightfield.h"
 #include "odibr/metrics.h"
-#include "odibr/ray_renderer.h"
 #include "odibr/rig.h"
-#include "odibr/surfels.h"
 #include "odibr/synth.h"
+#include "ray/ray_renderer.h"
+#include "ray/surfels.h"
 #include "test_support.h"
+#include "warp/forward_warper.h"
 
 namespace odibr {
 namespace {
@@ -101,10 +101,7 @@ BlendSettings blendFor(const LightField& lf, const std::vector<Camera>& views,
 
 Film renderWith(const std::string& method, const LightField& lf, const Camera& view,
                 const BlendSettings& blend) {
-    if (method == "warp") return ForwardWarper(lf, blend, Rounding::Hybrid).render(view);
-    RaySettings settings;
-    settings.blend = blend;
-    return RayRenderer(lf, settings).render(view);
+    return test::rendererFor(method, lf, blend)->render(view);
 }
 
 Film renderAuto(const std::string& method, const LightField& lf, const Camera& view) {
@@ -1171,10 +1168,10 @@ TEST(HardCasesMemory, TooSmallBudgetRefusesAndWritesNothing) {
     views.push_back(
         makeCamera(cameraSettings(32, 32), "wide", Vec3d(-0.3, 0, 0), worldFromCameraFromMpeg({})));
     const DiskLightField lf(views);
-    const LightField loaded = loadLightField(lf.inputs);
     RaySettings settings;
     settings.blend.window.radius = kSmallRadius;
-    const RayRenderer renderer(loaded, settings);
+    const RayRenderer renderer(std::make_shared<const LightField>(loadLightField(lf.inputs)),
+                               settings);
     const std::size_t first = renderer.sceneBytesFor(views[0]);
     const std::size_t wide = renderer.sceneBytesFor(views[1]);
     ASSERT_GT(wide, first);
@@ -1200,10 +1197,10 @@ TEST(HardCasesMemory, BudgetBelowAllScenesEvictsAndRendersTheSameBytes) {
     std::vector<Camera> views = viewsBesideCameras({0, 4, 8, 0});
     views.back().name = "again";
     const DiskLightField lf(views);
-    const LightField loaded = loadLightField(lf.inputs);
     RaySettings settings;
     settings.blend.window.radius = kSmallRadius;
-    const RayRenderer renderer(loaded, settings);
+    const RayRenderer renderer(std::make_shared<const LightField>(loadLightField(lf.inputs)),
+                               settings);
     std::size_t largest = 0, total = 0;
     for (std::size_t k = 0; k < 3; ++k) {
         largest = std::max(largest, renderer.sceneBytesFor(views[k]));

@@ -151,16 +151,11 @@ TEST(Inpaint, NothingToFillFrom) {
     EXPECT_EQ(fillHoles(empty), 0u);
 }
 
-TEST(Inpaint, ParsesItsOption) {
-    EXPECT_EQ(parseInpaint("depth"), Inpaint::Depth);
-    EXPECT_EQ(parseInpaint("none"), Inpaint::None);
-    try {
-        (void)parseInpaint("telea");
-        FAIL();
-    } catch (const Error& e) {
-        EXPECT_EQ(e.field(), "--inpaint");
-        EXPECT_EQ(e.value(), "telea");
-    }
+TEST(Inpaint, KnowsItsNames) {
+    EXPECT_EQ(inpaintFromName("depth"), Inpaint::Depth);
+    EXPECT_EQ(inpaintFromName("none"), Inpaint::None);
+    EXPECT_FALSE(inpaintFromName("telea").has_value());
+    EXPECT_STREQ(inpaintName(Inpaint::Depth), "depth");
 }
 
 }  // namespace

@@ -20,12 +20,12 @@
 
 #include "odibr/atomic_file.h"
 #include "odibr/camera_json.h"
-#include "odibr/forward_warper.h"
 #include "odibr/image_io.h"
 #include "odibr/interrupt.h"
 #include "odibr/lightfield.h"
-#include "odibr/ray_renderer.h"
+#include "ray/ray_renderer.h"
 #include "test_support.h"
+#include "warp/forward_warper.h"
 
 extern char** environ;
 
@@ -201,12 +201,8 @@ TEST(Interrupt, RenderersStopOnceASignalIsRecorded) {
     const Camera view = readCameraList(kInput + "/gt/cameras.json").cameras.front().camera;
     BlendSettings blend;
     blend.window.radius = 0.2;
-    RaySettings settings;
-    settings.blend = blend;
-    const RayRenderer ray(lf, settings);
-    const ForwardWarper warp(lf, blend, Rounding::Hybrid);
-    for (const Renderer* renderer :
-         {static_cast<const Renderer*>(&ray), static_cast<const Renderer*>(&warp)}) {
+    for (const auto& renderer :
+         {test::rendererFor("ray", lf, blend), test::rendererFor("warp", lf, blend)}) {
         requestInterrupt(SIGINT);
         try {
             (void)renderer->render(view);

@@ -8,14 +8,14 @@
 #include <random>
 
 #include "odibr/camera_convert.h"
-#include "odibr/forward_warper.h"
 #include "odibr/image_io.h"
 #include "odibr/lightfield.h"
 #include "odibr/metrics.h"
-#include "odibr/ray_renderer.h"
 #include "odibr/rig.h"
 #include "odibr/synth.h"
+#include "ray/ray_renderer.h"
 #include "test_support.h"
+#include "warp/forward_warper.h"
 
 namespace odibr {
 namespace {
@@ -31,14 +31,6 @@ BlendSettings autoBlend(const LightField& lf, const std::vector<Camera>& views,
     blend.window.falloff = falloff;
     blend.window.radius = chooseAutoRadius(lf.cameras(), views, falloff).radius;
     return blend;
-}
-
-std::unique_ptr<Renderer> makeRenderer(const std::string& method, const LightField& lf,
-                                       const BlendSettings& blend) {
-    if (method == "warp") return std::make_unique<ForwardWarper>(lf, blend, Rounding::Hybrid);
-    RaySettings settings;
-    settings.blend = blend;
-    return std::make_unique<RayRenderer>(lf, settings);
 }
 
 double psnrAgainst(const Film& film, const Image& linear_reference) {
@@ -62,7 +54,7 @@ class IdentityTest : public ::testing::TestWithParam<std::string> {};
 TEST_P(IdentityTest, InputPoseFromThatInputAloneReproducesIt) {
     const LightField lf = loadLightField(kSample, {"v001"});
     const View& input = lf.views.front();
-    const auto renderer = makeRenderer(GetParam(), lf, autoBlend(lf, {input.camera()}));
+    const auto renderer = test::rendererFor(GetParam(), lf, autoBlend(lf, {input.camera()}));
     const Film film = renderer->render(input.camera());
     EXPECT_EQ(film.holeFraction(), 0.0);
     EXPECT_GE(psnrAgainst(film, input.color), 45.0);
@@ -88,12 +80,9 @@ TEST(RayRenderer, HitsAnalyticSurfacesWithinOneTenThousandth) {
     settings.fov_deg = 100;
     const LightField lf =
         synthLightField(scene, makeRig(parseRigSpec("icosphere:1:0.1"), settings), 1);
-    RaySettings ray;
     Camera view =
         makeCamera(settings, "view", Vec3d(0.02, -0.03, 0.01), worldFromCameraFromMpeg({8, 4, 0}));
-    ray.blend = autoBlend(lf, {view});
-    const RayRenderer renderer(lf, ray);
-    const Film film = renderer.render(view);
+    const Film film = test::rendererFor("ray", lf, autoBlend(lf, {view}))->render(view);
 
     Image color, truth;
     renderView(scene, view, 1, color, truth);
@@ -121,7 +110,7 @@ TEST(Renderers, SyntheticPlaneViewAbove40dB) {
     Image truth_color, truth_depth;
     renderView(scene, view, 3, truth_color, truth_depth);
     for (const std::string method : {"ray", "warp"}) {
-        const auto renderer = makeRenderer(method, lf, autoBlend(lf, {view}));
+        const auto renderer = test::rendererFor(method, lf, autoBlend(lf, {view}));
         const Film film = renderer->render(view);
         EXPECT_GE(psnrAgainst(film, truth_color), 40.0) << method;
         EXPECT_LT(film.holeFraction(), 0.01) << method;
@@ -147,17 +136,13 @@ TEST(Renderers, EquirectangularInputsCoverEveryDirection) {
         LightField one;
         one.views.push_back(lf.views.front());
         BlendSettings blend = autoBlend(one, {own});
-        RaySettings ray;
-        ray.blend = blend;
-        ray.edge_samples_per_axis = 1;  // anti-aliasing would re-filter the input's edges
-        const std::unique_ptr<Renderer> renderer =
-            method == "ray" ? std::unique_ptr<Renderer>(std::make_unique<RayRenderer>(one, ray))
-                            : std::make_unique<ForwardWarper>(one, blend, Rounding::Hybrid);
+        // Anti-aliasing would re-filter the input's edges.
+        const std::unique_ptr<Renderer> renderer = test::rendererFor(method, one, blend, {}, 1);
         const Film identity = renderer->render(own);
         EXPECT_LT(identity.holeFraction(), 1e-3) << method;
         EXPECT_GE(psnrAgainst(identity, one.views.front().color), 45.0) << method;
         // From all inputs, a view beside the first: every direction has a camera.
-        const auto all = makeRenderer(method, lf, autoBlend(lf, {beside}));
+        const auto all = test::rendererFor(method, lf, autoBlend(lf, {beside}));
         const Film film = all->render(beside);
         EXPECT_LT(film.holeFraction(), 0.01) << method;
         EXPECT_GE(psnrAgainst(film, truth_color), 25.0) << method;
@@ -173,7 +158,7 @@ TEST(Renderers, ClassroomGroundTruthViews) {
     double psnr[2] = {0, 0}, holes[2] = {0, 0};
     const char* methods[2] = {"warp", "ray"};
     for (int m = 0; m < 2; ++m) {
-        const auto renderer = makeRenderer(methods[m], lf, blend);
+        const auto renderer = test::rendererFor(methods[m], lf, blend);
         for (const View& v : gt.views) {
             const Film film = renderer->render(v.camera());
             const double p = psnrAgainst(film, v.color);
@@ -200,7 +185,7 @@ TEST(Renderers, ByteIdenticalForAnyThreadCount) {
         std::vector<Film> films;
         for (const int threads : {1, 2, 5}) {
             const tbb::global_control limit(tbb::global_control::max_allowed_parallelism, threads);
-            const auto renderer = makeRenderer(method, lf, autoBlend(lf, {view}));
+            const auto renderer = test::rendererFor(method, lf, autoBlend(lf, {view}));
             films.push_back(renderer->render(view));
         }
         for (std::size_t k = 1; k < films.size(); ++k) {

@@ -63,4 +63,14 @@ LightField synthLightField(const SynthScene& scene, const std::vector<Camera>& c
     return lf;
 }
 
+std::unique_ptr<Renderer> rendererFor(const std::string& method, const LightField& lf,
+                                      const BlendSettings& blend, const std::vector<Camera>& views,
+                                      int edge_samples_per_axis) {
+    RenderOptions options;
+    options.method = methodFromName(method).value();
+    options.blend = blend;
+    options.edge_samples_per_axis = edge_samples_per_axis;
+    return makeRenderer(std::make_shared<const LightField>(lf), options, views);
+}
+
 }  // namespace odibr::test

@@ -8,6 +8,7 @@
 #include <vector>
 
 #include "odibr/lightfield.h"
+#include "odibr/render.h"
 #include "odibr/synth.h"
 
 namespace odibr::test {
@@ -43,6 +44,13 @@ CliResult runOdibr(const std::string& arguments);
 // depth).
 LightField synthLightField(const SynthScene& scene, const std::vector<Camera>& cameras,
                            int samples = 2);
+
+// A renderer of `method` ("ray" | "warp"), through the pipeline, with these blend settings
+// (a radius of 0 is chosen for `views`) and the other options at their defaults.
+std::unique_ptr<Renderer> rendererFor(const std::string& method, const LightField& lf,
+                                      const BlendSettings& blend,
+                                      const std::vector<Camera>& views = {},
+                                      int edge_samples_per_axis = 3);
 
 void writeText(const std::filesystem::path& file, const std::string& text);
 std::string readText(const std::filesystem::path& file);

@@ -13,6 +13,7 @@
 
 #include <cmath>
 #include <limits>
+#include <optional>
 #include <string>
 #include <vector>
 
@@ -22,7 +23,8 @@ namespace odibr {
 
 enum class Falloff { Gaussian, Linear };
 
-[[nodiscard]] Falloff parseFalloff(const std::string& name);  // "gaussian" | "linear"
+[[nodiscard]] std::optional<Falloff> falloffFromName(
+    const std::string& name);  // "gaussian" | "linear"
 [[nodiscard]] const char* falloffName(Falloff falloff);
 
 // Distance from C at which the line crosses the camera's plane; +inf when it never does in

@@ -16,11 +16,13 @@ class Error : public std::runtime_error {
     [[nodiscard]] const std::string& file() const { return m_file; }
     [[nodiscard]] const std::string& field() const { return m_field; }
     [[nodiscard]] const std::string& value() const { return m_value; }
+    [[nodiscard]] const std::string& reason() const { return m_reason; }
 
   private:
     std::string m_file;
     std::string m_field;
     std::string m_value;
+    std::string m_reason;
 };
 
 }  // namespace odibr

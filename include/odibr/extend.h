@@ -25,7 +25,7 @@
 
 #include "odibr/camera_json.h"
 #include "odibr/lattice.h"
-#include "odibr/ray_renderer.h"
+#include "odibr/render.h"
 
 namespace odibr {
 
@@ -94,7 +94,7 @@ struct ExtendOptions {
     CoveringSpec covering;
     ExtensionCameraSettings cameras;
     bool depth_range_given = false;  // else the inputs' widest declared depth range
-    RaySettings ray;                 // blend.window.radius 0 = auto
+    RenderOptions render;            // method ray; blend.window.radius 0 = auto
     Shard shard;
     bool quiet = false;                              // no progress line
     std::function<void(const ExtendPlan&)> on_plan;  // called before the first view renders

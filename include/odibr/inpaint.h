@@ -7,20 +7,22 @@
 // from the farthest of its coarser neighbours.
 
 #include <cstddef>
+#include <optional>
 #include <string>
 
+#include "odibr/blend.h"
 #include "odibr/film.h"
 
 namespace odibr {
 
 enum class Inpaint { None, Depth };
 
-[[nodiscard]] Inpaint parseInpaint(const std::string& name);  // "none" | "depth"
+[[nodiscard]] std::optional<Inpaint> inpaintFromName(const std::string& name);  // "none" | "depth"
 [[nodiscard]] const char* inpaintName(Inpaint inpaint);
 
 struct InpaintSettings {
     // Samples whose depth lies within this fraction of the farthest one count as background.
-    float depth_tolerance = 0.05f;
+    float depth_tolerance = kSameSurfaceThreshold;
 };
 
 // Fills colour and depth of every hole pixel (film.holes) from the non-hole pixels; the hole

@@ -12,6 +12,7 @@
 
 #include <cstddef>
 
+#include "odibr/blend.h"
 #include "odibr/lightfield.h"
 
 namespace odibr {
@@ -19,7 +20,7 @@ namespace odibr {
 struct EdgeFixSettings {
     // Neighbours whose depths differ by more than this fraction lie on different surfaces
     // (the surfels' rule).
-    float edge_threshold = 0.05f;
+    float edge_threshold = kSameSurfaceThreshold;
 };
 
 struct EdgeFixStats {

@@ -56,10 +56,10 @@ ExtendOptions optionsOf(const ExtendArgs& args) {
         o.cameras.depth_near = args.depth_range[0];
         o.cameras.depth_far = args.depth_range[1];
     }
-    o.ray.blend.window.falloff = parseFalloff(args.falloff);
-    o.ray.blend.window.radius = parseRadius(args.radius);
-    o.ray.blend.zband = args.zband;
-    o.ray.edge_samples_per_axis = args.edge_samples;
+    o.render.blend.window.falloff = parseFalloff(args.falloff);
+    o.render.blend.window.radius = parseRadius(args.radius);
+    o.render.blend.zband = args.zband;
+    o.render.edge_samples_per_axis = args.edge_samples;
     o.shard = parseShard(args.shard);
     o.quiet = args.quiet;
     return o;

@@ -9,6 +9,7 @@
 #include "commands.h"
 #include "odibr/error.h"
 #include "odibr/interrupt.h"
+#include "options.h"
 
 namespace {
 
@@ -56,7 +57,12 @@ int main(int argc, char** argv) {
         std::cerr << "odibr: " << e.what() << "; the files written so far are complete\n";
         return e.exitCode();
     } catch (const odibr::Error& e) {
-        std::cerr << "odibr: error: " << oneLine(e.what()) << "\n";
+        // The library names its option fields; the user knows them by their flags.
+        const std::string flag = odibr::cli::flagOf(e.field());
+        const std::string message =
+            flag == e.field() ? e.what()
+                              : odibr::Error(e.file(), flag, e.value(), e.reason()).what();
+        std::cerr << "odibr: error: " << oneLine(message) << "\n";
         return 2;
     } catch (const std::exception& e) {
         std::cerr << "odibr: internal error: " << oneLine(e.what()) << "\n";

@@ -1,6 +1,7 @@
 #include "options.h"
 
 #include <cmath>
+#include <map>
 #include <sstream>
 
 #include "odibr/error.h"
@@ -25,6 +26,68 @@ std::unique_ptr<tbb::global_control> limitThreads(int threads) {
     if (threads == 0) return nullptr;
     return std::make_unique<tbb::global_control>(tbb::global_control::max_allowed_parallelism,
                                                  std::size_t(threads));
+}
+
+namespace {
+
+template <typename T>
+T parsed(const std::optional<T>& value, const char* flag, const std::string& text,
+         const char* expected) {
+    if (!value) throw Error("", flag, text, expected);
+    return *value;
+}
+
+}  // namespace
+
+Method parseMethod(const std::string& text) {
+    return parsed(methodFromName(text), "--method", text, "expected ray or warp");
+}
+
+Falloff parseFalloff(const std::string& text) {
+    return parsed(falloffFromName(text), "--falloff", text, "expected gaussian or linear");
+}
+
+Rounding parseRounding(const std::string& text) {
+    return parsed(roundingFromName(text), "--rounding", text, "expected nearest, four or hybrid");
+}
+
+Inpaint parseInpaint(const std::string& text) {
+    return parsed(inpaintFromName(text), "--inpaint", text, "expected none or depth");
+}
+
+std::size_t parseMemorySize(const std::string& text) {
+    if (text.empty()) return 0;
+    std::size_t used = 0;
+    double value = -1;
+    try {
+        value = std::stod(text, &used);
+    } catch (const std::exception&) {
+        used = 0;
+    }
+    const std::string unit = text.substr(used);
+    const double scale = unit.empty()  ? 1.0
+                         : unit == "K" ? 1024.0
+                         : unit == "M" ? 1024.0 * 1024
+                         : unit == "G" ? 1024.0 * 1024 * 1024
+                                       : -1.0;
+    if (used == 0 || scale < 0 || !(value > 0) || !std::isfinite(value)) {
+        throw Error("", "--max-memory", text, "expected a size such as 512M or 8G");
+    }
+    return std::size_t(value * scale);
+}
+
+std::string flagOf(const std::string& field) {
+    static const std::map<std::string, std::string> flags = {
+        {"zband", "--zband"},
+        {"window.radius", "--radius"},
+        {"edge_samples_per_axis", "--edge-samples"},
+        {"threads", "--threads"},
+        {"max_memory_bytes", "--max-memory"},
+        {"out", "--out"},
+        {"k", "--k"},
+    };
+    const auto it = flags.find(field);
+    return it == flags.end() ? field : it->second;
 }
 
 std::vector<std::string> splitList(const std::string& text) {

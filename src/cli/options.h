@@ -7,6 +7,8 @@
 #include <string>
 #include <vector>
 
+#include "odibr/inpaint.h"
+#include "odibr/render.h"
 #include "odibr/rig.h"
 
 namespace odibr::cli {
@@ -20,6 +22,21 @@ namespace odibr::cli {
 // Camera settings from --projection, --res (N or WxH) and --fov.
 [[nodiscard]] CameraSettings cameraSettingsOf(const std::string& projection,
                                               const std::string& resolution, double fov_deg);
+
+// Option values named by the library's enumerations; a bad one is an odibr::Error naming the
+// flag.
+[[nodiscard]] Method parseMethod(const std::string& text);      // --method ray | warp
+[[nodiscard]] Falloff parseFalloff(const std::string& text);    // --falloff gaussian | linear
+[[nodiscard]] Rounding parseRounding(const std::string& text);  // --rounding hybrid | ...
+[[nodiscard]] Inpaint parseInpaint(const std::string& text);    // --inpaint none | depth
+
+// A --max-memory value: "512M", "8G", "1.5G" (binary units) or plain bytes; "" is 0 (the
+// default budget).
+[[nodiscard]] std::size_t parseMemorySize(const std::string& text);
+
+// The command-line flag of a library option field ("zband" → "--zband"), for error messages;
+// the field itself when no flag sets it.
+[[nodiscard]] std::string flagOf(const std::string& field);
 
 // --threads N: a limit on TBB's workers while the returned object lives; 0 = all cores (no
 // limit, null); negative values are refused.

@@ -19,6 +19,7 @@ Error::Error(std::string file, std::string field, std::string value, const std::
     : std::runtime_error(describe(file, field, value, reason)),
       m_file(std::move(file)),
       m_field(std::move(field)),
-      m_value(std::move(value)) {}
+      m_value(std::move(value)),
+      m_reason(reason) {}
 
 }  // namespace odibr

@@ -19,18 +19,20 @@ double secondsSince(std::chrono::steady_clock::time_point start) {
     return std::chrono::duration<double>(std::chrono::steady_clock::now() - start).count();
 }
 
-ExtendSummary runHere(const ExtendOptions& options, const LightField& inputs, ExtendJob job) {
+ExtendSummary runHere(const ExtendOptions& options, std::shared_ptr<const LightField> inputs,
+                      ExtendJob job) {
     const auto start = std::chrono::steady_clock::now();
     PreparedRun run = prepareRun(options, std::move(job));
     announce(options, run);
     Manifest manifest(options.out, run.job.fingerprint, options.shard);
-    const RayRenderer renderer(inputs, raySettingsOf(options, run.job));
-    renderer.prepare(pendingCameras(run));
+    const std::unique_ptr<Renderer> renderer =
+        makeRenderer(std::move(inputs), renderOptionsOf(options, run.job), {});
+    renderer->prepare(pendingCameras(run));
     Progress progress(run.range.last - run.range.first, run.skipped, !options.quiet);
     for (const std::size_t index : run.pending) {
         // The manifest lists every view finished so far: a rerun resumes from it.
         throwIfInterrupted();
-        renderAndWrite(renderer, run.job, index, options.out);
+        renderAndWrite(*renderer, run.job, index, options.out);
         manifest.record(run.job.cameras[index].camera.name);
         progress.viewDone();
     }
@@ -56,7 +58,7 @@ int launchedRanks() {
 
 ExtendSummary runExtension(const ExtendOptions& options) {
     if (fs::exists(options.out) && !fs::is_directory(options.out)) {
-        throw Error("", "--out", options.out.string(), "exists and is not a folder");
+        throw Error("", "out", options.out.string(), "exists and is not a folder");
     }
     if (launchedRanks() > 1 && !mpiAvailable()) {
         throw Error("", "mpirun", std::to_string(launchedRanks()) + " ranks",
@@ -65,9 +67,9 @@ ExtendSummary runExtension(const ExtendOptions& options) {
     if (launchedRanks() > 1) {
         return runWithMpi(options);
     }
-    const LightField inputs = loadLightField(options.light_field);
-    ExtendJob job = planJob(options, inputs);
-    return runHere(options, inputs, std::move(job));
+    auto inputs = std::make_shared<const LightField>(loadLightField(options.light_field));
+    ExtendJob job = planJob(options, *inputs);
+    return runHere(options, std::move(inputs), std::move(job));
 }
 
 std::size_t mergeExtension(const fs::path& dir) {

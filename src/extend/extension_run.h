@@ -6,7 +6,8 @@
 #include <vector>
 
 #include "job.h"
-#include "odibr/ray_renderer.h"
+#include "odibr/render.h"
+#include "odibr/renderer.h"
 
 namespace odibr {
 
@@ -24,11 +25,12 @@ struct PreparedRun {
 // Tells options.on_plan what the run will do.
 void announce(const ExtendOptions& options, const PreparedRun& run);
 
-[[nodiscard]] RaySettings raySettingsOf(const ExtendOptions& options, const ExtendJob& job);
+// The render options of the job: the extension options' with the job's radius.
+[[nodiscard]] RenderOptions renderOptionsOf(const ExtendOptions& options, const ExtendJob& job);
 [[nodiscard]] std::vector<Camera> pendingCameras(const PreparedRun& run);
 
 // Renders camera `index` of the job and writes its files.
-void renderAndWrite(const RayRenderer& renderer, const ExtendJob& job, std::size_t index,
+void renderAndWrite(const Renderer& renderer, const ExtendJob& job, std::size_t index,
                     const std::filesystem::path& dir);
 
 // Writes DIR/cameras.json when every view of the job is finished; returns whether it did.

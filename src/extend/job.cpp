@@ -88,7 +88,7 @@ ExtendJob planJob(const ExtendOptions& options, const LightField& inputs) {
     job.content_name = "extension of " + (inputs.content_name.empty() ? std::string("light field")
                                                                       : inputs.content_name);
 
-    const DiskWindow& window = options.ray.blend.window;
+    const DiskWindow& window = options.render.blend.window;
     if (window.radius > 0) {
         job.radius.radius = window.radius;
     } else {
@@ -122,8 +122,8 @@ ExtendJob planJob(const ExtendOptions& options, const LightField& inputs) {
     d["render"] = {{"falloff", falloffName(window.falloff)},
                    {"radius", job.radius.radius},
                    {"radius_auto", !(window.radius > 0)},
-                   {"zband", options.ray.blend.zband},
-                   {"edge_samples", options.ray.edge_samples_per_axis}};
+                   {"zband", options.render.blend.zband},
+                   {"edge_samples", options.render.edge_samples_per_axis}};
     d["cameras"] = json::parse(cameraListText(planned));
     job.fingerprint = fnv1a(d.dump());
     return job;

@@ -12,8 +12,8 @@
 #include <chrono>
 #include <cstdio>
 #include <exception>
+#include <memory>
 #include <mutex>
-#include <optional>
 #include <thread>
 
 #include "manifest.h"
@@ -121,7 +121,7 @@ class Dispatcher {
     std::vector<std::size_t> m_per_rank;
 };
 
-void work(const RayRenderer& renderer, const ExtendJob& job, const std::filesystem::path& dir) {
+void work(const Renderer& renderer, const ExtendJob& job, const std::filesystem::path& dir) {
     long long done = -1, next = -1;
     while (true) {
         MPI_Send(&done, 1, MPI_LONG_LONG, 0, kTagRequest, MPI_COMM_WORLD);
@@ -144,11 +144,11 @@ ExtendSummary runWithMpi(const ExtendOptions& options) {
     const bool root = mpi.rank() == 0;
 
     // Every rank loads and plans; a bad input stops all of them before anything is written.
-    std::optional<LightField> inputs;
+    std::shared_ptr<const LightField> inputs;
     ExtendJob job;
     std::exception_ptr failure;
     try {
-        inputs = loadLightField(options.light_field);
+        inputs = std::make_shared<const LightField>(loadLightField(options.light_field));
         job = planJob(options, *inputs);
     } catch (...) {
         failure = std::current_exception();
@@ -174,19 +174,20 @@ ExtendSummary runWithMpi(const ExtendOptions& options) {
     ExtendSummary summary;
     summary.report = root;
     try {
-        const RayRenderer renderer(*inputs, raySettingsOf(options, run.job));
+        const std::unique_ptr<Renderer> renderer =
+            makeRenderer(inputs, renderOptionsOf(options, run.job), {});
         if (!root) {
-            work(renderer, run.job, options.out);
+            work(*renderer, run.job, options.out);
         } else {
             announce(options, run);
-            renderer.prepare(pendingCameras(run));
+            renderer->prepare(pendingCameras(run));
             Manifest manifest(options.out, run.job.fingerprint, options.shard);
             Progress progress(run.range.last - run.range.first, run.skipped, !options.quiet);
             Dispatcher dispatcher(run, manifest, progress);
             if (mpi.threads()) {
                 std::thread server([&] { dispatcher.serve(mpi.size() - 1); });
                 for (long long i; (i = dispatcher.next()) >= 0;) {
-                    renderAndWrite(renderer, run.job, std::size_t(i), options.out);
+                    renderAndWrite(*renderer, run.job, std::size_t(i), options.out);
                     dispatcher.finished(i, 0);
                 }
                 server.join();

@@ -3,7 +3,6 @@
 #include "extension_run.h"
 #include "manifest.h"
 #include "odibr/film.h"
-#include "view_files.h"
 
 namespace odibr {
 
@@ -43,7 +42,7 @@ void announce(const ExtendOptions& options, const PreparedRun& run) {
     plan.arrangement = job.covering.arrangement;
     plan.spacing = job.covering.spacing;
     plan.radius = job.radius;
-    plan.radius_auto = !(options.ray.blend.window.radius > 0);
+    plan.radius_auto = !(options.render.blend.window.radius > 0);
     plan.centre = job.centre;
     const CameraEntry& first = job.cameras.front();
     ExtensionCameraSettings settings = options.cameras;
@@ -53,8 +52,8 @@ void announce(const ExtendOptions& options, const PreparedRun& run) {
     options.on_plan(plan);
 }
 
-RaySettings raySettingsOf(const ExtendOptions& options, const ExtendJob& job) {
-    RaySettings settings = options.ray;
+RenderOptions renderOptionsOf(const ExtendOptions& options, const ExtendJob& job) {
+    RenderOptions settings = options.render;
     settings.blend.window.radius = job.radius.radius;
     return settings;
 }
@@ -66,10 +65,10 @@ std::vector<Camera> pendingCameras(const PreparedRun& run) {
     return cameras;
 }
 
-void renderAndWrite(const RayRenderer& renderer, const ExtendJob& job, std::size_t index,
+void renderAndWrite(const Renderer& renderer, const ExtendJob& job, std::size_t index,
                     const fs::path& dir) {
     const Camera& camera = job.cameras[index].camera;
-    writeViewFiles(dir, camera.name, renderer.render(camera));
+    writeFilm(dir, camera.name, renderer.render(camera));
 }
 
 bool writeIfComplete(const fs::path& dir, const ExtendJob& job) {

@@ -9,10 +9,10 @@
 
 namespace odibr {
 
-Inpaint parseInpaint(const std::string& name) {
+std::optional<Inpaint> inpaintFromName(const std::string& name) {
     if (name == "none") return Inpaint::None;
     if (name == "depth") return Inpaint::Depth;
-    throw Error("", "--inpaint", name, "expected none or depth");
+    return std::nullopt;
 }
 
 const char* inpaintName(Inpaint inpaint) {

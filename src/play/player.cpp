@@ -4,10 +4,9 @@
 #include <map>
 
 #include "odibr/error.h"
-#include "odibr/forward_warper.h"
 #include "odibr/kd_tree.h"
 #include "odibr/play.h"
-#include "odibr/ray_renderer.h"
+#include "odibr/render.h"
 
 namespace odibr {
 
@@ -68,11 +67,11 @@ struct Player::Impl {
     // The renderer of the current selection, over views moved out of the cache.
     std::vector<int> selection;
     std::vector<std::size_t> counts;  // views per selected position, in order
-    LightField frame;
+    std::shared_ptr<LightField> frame = std::make_shared<LightField>();
     std::unique_ptr<Renderer> renderer;
 
     Impl(const fs::path& path, PlaySettings s) : dir(path), settings(s) {
-        if (settings.k < 1) throw Error("", "--k", std::to_string(settings.k), "expected >= 1");
+        if (settings.k < 1) throw Error("", "k", std::to_string(settings.k), "expected >= 1");
         list = readCameraList(cameraFileOf(path));
         if (!fs::is_directory(dir)) dir = dir.parent_path();
         positions = positionsOf(list);
@@ -85,7 +84,7 @@ struct Player::Impl {
             settings.blend.window.radius =
                 baseRadiusFactor(settings.blend.window.falloff) * spacing;
             if (!(settings.blend.window.radius > 0)) {
-                throw Error(path.string(), "--radius", "auto",
+                throw Error(path.string(), "window.radius", "auto",
                             "a single extension position has no spacing; give a radius");
             }
         }
@@ -114,9 +113,9 @@ struct Player::Impl {
         for (std::size_t s = 0; s < selection.size(); ++s) {
             std::vector<View>& views = cache[selection[s]];
             for (std::size_t j = 0; j < counts[s]; ++j)
-                views.push_back(std::move(frame.views[next++]));
+                views.push_back(std::move(frame->views[next++]));
         }
-        frame.views.clear();
+        frame->views.clear();
         selection.clear();
         counts.clear();
     }
@@ -129,7 +128,7 @@ struct Player::Impl {
             recent.push_front(p);
             std::vector<View>& views = cache[p];
             counts.push_back(views.size());
-            for (View& v : views) frame.views.push_back(std::move(v));
+            for (View& v : views) frame->views.push_back(std::move(v));
             views.clear();
         }
         selection = wanted;
@@ -137,15 +136,12 @@ struct Player::Impl {
             cache.erase(recent.back());
             recent.pop_back();
         }
-        frame.dir = dir;
-        frame.content_name = list.content_name;
-        if (settings.forward_warp) {
-            renderer = std::make_unique<ForwardWarper>(frame, settings.blend, Rounding::Hybrid);
-        } else {
-            RaySettings ray;
-            ray.blend = settings.blend;
-            renderer = std::make_unique<RayRenderer>(frame, ray);
-        }
+        frame->dir = dir;
+        frame->content_name = list.content_name;
+        RenderOptions options;
+        options.method = settings.forward_warp ? Method::Warp : Method::Ray;
+        options.blend = settings.blend;
+        renderer = makeRenderer(frame, options, {});
     }
 };
 

@@ -2,8 +2,8 @@
 
 #include <vector>
 
+#include "odibr/blend.h"
 #include "odibr/preprocess.h"
-#include "odibr/surfels.h"
 
 namespace odibr {
 

@@ -1,4 +1,4 @@
-#include "odibr/forward_warper.h"
+#include "warp/forward_warper.h"
 
 #include <tbb/blocked_range.h>
 #include <tbb/parallel_for.h>
@@ -14,25 +14,6 @@
 #include "odibr/interrupt.h"
 
 namespace odibr {
-
-Rounding parseRounding(const std::string& name) {
-    if (name == "nearest") return Rounding::Nearest;
-    if (name == "four") return Rounding::Four;
-    if (name == "hybrid") return Rounding::Hybrid;
-    throw Error("", "--rounding", name, "expected nearest, four or hybrid");
-}
-
-const char* roundingName(Rounding rounding) {
-    switch (rounding) {
-        case Rounding::Nearest:
-            return "nearest";
-        case Rounding::Four:
-            return "four";
-        case Rounding::Hybrid:
-            return "hybrid";
-    }
-    return "?";
-}
 
 namespace {
 
@@ -80,9 +61,6 @@ struct SourceCamera {
     Vec3d view_in_input;              // virtual centre in the input camera frame
 };
 
-// A camera whose pixels cover k times the view pixel's area at a point weighs k^-2.
-constexpr double kResolutionPower = 4.0;
-
 enum SplatClass { kNearestClass = 0, kNeighbourClass = 1 };
 
 class Splatter {
@@ -126,9 +104,10 @@ class Splatter {
 
 }  // namespace
 
-ForwardWarper::ForwardWarper(const LightField& light_field, BlendSettings blend, Rounding rounding)
-    : m_light_field(light_field),
-      m_cameras(light_field.cameras()),
+ForwardWarper::ForwardWarper(std::shared_ptr<const LightField> light_field, BlendSettings blend,
+                             Rounding rounding)
+    : m_light_field(std::move(light_field)),
+      m_cameras(m_light_field->cameras()),
       m_blend(blend),
       m_rounding(rounding) {}
 
@@ -138,7 +117,7 @@ Film ForwardWarper::render(const Camera& view) const {
     std::vector<SourceCamera> sources;
     for (int i : active) {
         const Camera& in = m_cameras[i];
-        sources.push_back({&m_light_field.views[i], view.R_wc.transpose() * in.R_wc,
+        sources.push_back({&m_light_field->views[i], view.R_wc.transpose() * in.R_wc,
                            view.toCamera(in.C), in.toCamera(view.C)});
     }
     // Rows of all active cameras, flattened, are the unit of parallel work.
@@ -172,18 +151,18 @@ Film ForwardWarper::render(const Camera& view) const {
             const float z = depth_row[x];
             if (!isValidDepth(z)) continue;  // 0 from the loader; NaN, Inf and the like in memory
             const Vec3d p_in = in.unprojectCamera({x + 0.5, y + 0.5}, z);
-            double w = window.weight(src.view_in_input, Vec3d(p_in - src.view_in_input),
-                                     disk_centre, disk_axis);
-            if (!(w > 0)) continue;
+            const double window_weight = window.weight(
+                src.view_in_input, Vec3d(p_in - src.view_in_input), disk_centre, disk_axis);
+            if (!(window_weight > 0)) continue;
             const Vec3d p_view = src.view_from_input * p_in + src.input_in_view;
             const auto px = view.projectCamera(p_view);
             if (!px) continue;
-            // Cameras that sample the surface more coarsely than the view blur it
-            // (dissertation §4.5, detail): compare the pixels' footprints at the point.
-            const double ratio = (p_view.norm() * std::sqrt(view.pixelSolidAngle(*px))) /
-                                 (p_in.norm() * std::sqrt(in.pixelSolidAngle({x + 0.5, y + 0.5})));
-            if (ratio < 1) w *= std::pow(ratio, kResolutionPower);
-            visit(*px, float(view.depthOf(p_view)), w, color_row + 3 * x);
+            // The pixels' footprints at the point, for the detail factor.
+            const double footprint =
+                (p_view.norm() * std::sqrt(view.pixelSolidAngle(*px))) /
+                (p_in.norm() * std::sqrt(in.pixelSolidAngle({x + 0.5, y + 0.5})));
+            visit(*px, float(view.depthOf(p_view)), sampleWeight(window_weight, footprint, 1.0),
+                  color_row + 3 * x);
         }
     };
     const auto forEachRow = [&](auto&& per_row) {

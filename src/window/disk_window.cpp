@@ -10,10 +10,10 @@
 
 namespace odibr {
 
-Falloff parseFalloff(const std::string& name) {
+std::optional<Falloff> falloffFromName(const std::string& name) {
     if (name == "gaussian") return Falloff::Gaussian;
     if (name == "linear") return Falloff::Linear;
-    throw Error("", "--falloff", name, "expected gaussian or linear");
+    return std::nullopt;
 }
 
 const char* falloffName(Falloff falloff) {

@@ -8,7 +8,7 @@
 #include <cstddef>
 #include <memory>
 
-#include "odibr/surfels.h"
+#include "ray/surfels.h"
 
 namespace odibr {
 

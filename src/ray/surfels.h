@@ -14,15 +14,9 @@
 
 #include "odibr/geometry.h"
 #include "odibr/lightfield.h"
+#include "odibr/render.h"
 
 namespace odibr {
-
-struct SurfelSettings {
-    // Neighbours whose depths differ by more than this fraction lie on different surfaces.
-    float edge_threshold = 0.05f;
-    // Largest disc radius as a multiple of the camera-facing footprint (1 / cos 80°).
-    float max_stretch = 5.76f;
-};
 
 enum PixelFlag : std::uint8_t {
     // A depth edge touches the pixel (some 8-neighbour is missing or on another surface): its
@@ -63,12 +57,6 @@ struct SurfelSet {
         return {normals[4 * i], normals[4 * i + 1], normals[4 * i + 2]};
     }
 };
-
-// Whether two depths belong to the same surface under the relative-jump rule.
-[[nodiscard]] inline bool sameSurface(float a, float b, float threshold) {
-    const float lo = a < b ? a : b, hi = a < b ? b : a;
-    return hi - lo <= threshold * lo;
-}
 
 // Builds the surfels of a view, with positions relative to `origin` (the rig centre) so that
 // float32 keeps sub-millimetre precision far from the world origin.

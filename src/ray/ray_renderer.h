@@ -5,16 +5,16 @@
 // hit in each of their scenes, samples that camera's colour where the hit projects
 // (bilinear over the pixels that lie on the hit surfel's surface, so colour never bleeds
 // across depth edges), and blends the hits within the z-band of the nearest with the
-// fall-off weights. Tiles of the image run in parallel; scenes are built lazily, only for
-// cameras a requested view can activate, and kept under a memory budget.
+// shared blending weights (blend.h). Tiles of the image run in parallel; scenes are built
+// lazily, only for cameras a requested view can activate, and kept under a memory budget.
 
 #include <cstddef>
 #include <memory>
-#include <string>
+#include <vector>
 
 #include "odibr/lightfield.h"
+#include "odibr/render.h"
 #include "odibr/renderer.h"
-#include "odibr/surfels.h"
 
 namespace odibr {
 
@@ -28,38 +28,27 @@ struct RaySettings {
     int edge_samples_per_axis = 3;
 };
 
-// A share of physical memory that leaves room for images and the rest of the process.
-[[nodiscard]] std::size_t defaultMemoryBudget();
-
-// A --max-memory value: "512M", "8G", "1.5G" (binary units) or plain bytes; "" is 0 (the
-// default budget).
-[[nodiscard]] std::size_t parseMemorySize(const std::string& text);
-
-struct RayStats {
-    std::size_t rays = 0;         // primary rays
-    std::size_t camera_rays = 0;  // first-hit queries issued (rays × active cameras)
-    std::size_t scene_builds = 0;
-    std::size_t surfels = 0;
-    std::size_t scene_bytes_peak = 0;
-    double build_seconds = 0;
-};
+// The ray renderer's settings for pipeline options and a chosen radius.
+[[nodiscard]] RaySettings raySettingsOf(const RenderOptions& options, double radius);
 
 class RayRenderer final : public Renderer {
   public:
-    RayRenderer(const LightField& light_field, RaySettings settings);
+    RayRenderer(std::shared_ptr<const LightField> light_field, RaySettings settings);
     ~RayRenderer() override;
 
     [[nodiscard]] Film render(const Camera& view) const override;
+    // Builds the scenes that these views can activate, ahead of rendering them, when they fit
+    // in the memory budget together. Throws odibr::Error, naming the bytes needed, when some
+    // view alone needs more than the budget.
+    void prepare(const std::vector<Camera>& views) const override;
+    [[nodiscard]] RenderStats stats() const override;
+    [[nodiscard]] const BlendSettings& blend() const override;
+
     // The first-hit queries of render() alone (no colour, no blending), for benchmarks;
     // returns the number of hits.
     [[nodiscard]] std::size_t traceOnly(const Camera& view) const;
     // Bytes of the surfel scenes a view needs (estimated for scenes not built yet).
     [[nodiscard]] std::size_t sceneBytesFor(const Camera& view) const;
-    // Builds the scenes that these views can activate, ahead of rendering them, when they fit
-    // in the memory budget together. Throws odibr::Error, naming the bytes needed, when some
-    // view alone needs more than the budget.
-    void prepare(const std::vector<Camera>& views) const;
-    [[nodiscard]] RayStats stats() const;
 
   private:
     struct Impl;

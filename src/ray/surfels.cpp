@@ -1,4 +1,4 @@
-#include "odibr/surfels.h"
+#include "ray/surfels.h"
 
 #include <tbb/parallel_for.h>
 

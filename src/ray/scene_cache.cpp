@@ -72,11 +72,11 @@ void SceneCache::requireFits(const std::vector<int>& cameras, const std::string&
 void SceneCache::requireFitsLocked(const std::vector<int>& cameras, const std::string& who) const {
     const std::size_t needed = bytesNeededLocked(cameras);
     if (needed <= m_budget) return;
-    throw Error("", "--max-memory", sizeText(m_budget),
+    throw Error("", "max_memory_bytes", sizeText(m_budget),
                 who + " needs " + std::to_string(needed) + " bytes (" + sizeText(needed) +
                     ") for the surfel scenes of " + std::to_string(cameras.size()) +
                     (cameras.size() == 1 ? " camera" : " cameras") +
-                    "; raise --max-memory or use fewer --inputs");
+                    "; raise the memory budget or use fewer inputs");
 }
 
 void SceneCache::evictFor(std::size_t needed, const std::vector<int>& keep) {

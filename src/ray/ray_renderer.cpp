@@ -1,4 +1,4 @@
-#include "odibr/ray_renderer.h"
+#include "ray/ray_renderer.h"
 
 #include <tbb/parallel_for.h>
 #include <unistd.h>
@@ -15,27 +15,6 @@
 
 namespace odibr {
 
-std::size_t parseMemorySize(const std::string& text) {
-    if (text.empty()) return 0;
-    std::size_t used = 0;
-    double value = -1;
-    try {
-        value = std::stod(text, &used);
-    } catch (const std::exception&) {
-        used = 0;
-    }
-    const std::string unit = text.substr(used);
-    const double scale = unit.empty()  ? 1.0
-                         : unit == "K" ? 1024.0
-                         : unit == "M" ? 1024.0 * 1024
-                         : unit == "G" ? 1024.0 * 1024 * 1024
-                                       : -1.0;
-    if (used == 0 || scale < 0 || !(value > 0) || !std::isfinite(value)) {
-        throw Error("", "--max-memory", text, "expected a size such as 512M or 8G");
-    }
-    return std::size_t(value * scale);
-}
-
 std::size_t defaultMemoryBudget() {
     const long pages = ::sysconf(_SC_PHYS_PAGES), page = ::sysconf(_SC_PAGE_SIZE);
     const std::size_t physical =
@@ -44,9 +23,6 @@ std::size_t defaultMemoryBudget() {
 }
 
 namespace {
-
-// Relative blending weight of a colour sampled wholly from pixels that touch a depth edge.
-constexpr double kEdgeColourWeight = 0.1;
 
 // Grazing angles beyond ≈ 80° count as 80° when comparing footprints, as for surfel radii.
 constexpr double kMinCosine = 0.17;
@@ -78,6 +54,12 @@ constexpr float kMinRelativeWeight = 0.1f;
 struct ActiveCamera {
     float weight;
     int slot;  // index into the view's scene list
+};
+
+// Queries counted by one tile, added to the renderer's totals once the tile is done.
+struct TraceCounts {
+    std::size_t rays = 0;
+    std::size_t camera_rays = 0;
 };
 
 struct CameraHit {
@@ -218,7 +200,19 @@ bool sampleOnSurface(const View& view, const SurfelSet& surfels, unsigned surfel
 
 }  // namespace
 
+RaySettings raySettingsOf(const RenderOptions& options, double radius) {
+    RaySettings settings;
+    settings.blend = options.blend;
+    settings.blend.window.radius = radius;
+    settings.surfels = options.surfels;
+    settings.max_memory_bytes = options.max_memory_bytes;
+    settings.tile_size = options.tile_size;
+    settings.edge_samples_per_axis = options.edge_samples_per_axis;
+    return settings;
+}
+
 struct RayRenderer::Impl {
+    std::shared_ptr<const LightField> owner;
     const LightField& light_field;
     RaySettings settings;
     std::vector<Camera> cameras;
@@ -230,12 +224,13 @@ struct RayRenderer::Impl {
     mutable SceneCache cache;
     mutable std::atomic<std::size_t> rays{0}, camera_rays{0};
 
-    Impl(const LightField& lf, const RaySettings& s)
-        : light_field(lf),
+    Impl(std::shared_ptr<const LightField> lf, const RaySettings& s)
+        : owner(std::move(lf)),
+          light_field(*owner),
           settings(s),
-          cameras(lf.cameras()),
+          cameras(light_field.cameras()),
           origin(rigCentre(cameras)),
-          cache(lf, origin, s.surfels,
+          cache(light_field, origin, s.surfels,
                 s.max_memory_bytes ? s.max_memory_bytes : defaultMemoryBudget()) {
         for (const Camera& c : cameras) {
             centres.push_back((c.C - origin).cast<float>());
@@ -269,8 +264,8 @@ struct RayRenderer::Impl {
         return ctx;
     }
 
-    // Calls per_pixel(x, y, slots) for every pixel, in parallel over tiles; `slots` are the
-    // tile's candidate cameras as indices into the view's scene list.
+    // Calls per_pixel(x, y, slots, counts) for every pixel, in parallel over tiles; `slots` are
+    // the tile's candidate cameras as indices into the view's scene list, `counts` the tile's.
     template <typename PerPixel>
     void forEachPixel(const ViewContext& ctx, PerPixel&& per_pixel) const {
         const Camera& view = ctx.view;
@@ -286,9 +281,12 @@ struct RayRenderer::Impl {
                 slots.push_back(int(std::find(ctx.candidates.begin(), ctx.candidates.end(), c) -
                                     ctx.candidates.begin()));
             }
+            TraceCounts counts;
             for (int y = y0; y < y1; ++y) {
-                for (int x = x0; x < x1; ++x) per_pixel(x, y, slots);
+                for (int x = x0; x < x1; ++x) per_pixel(x, y, slots, counts);
             }
+            rays.fetch_add(counts.rays, std::memory_order_relaxed);
+            camera_rays.fetch_add(counts.camera_rays, std::memory_order_relaxed);
         });
     }
 
@@ -297,7 +295,7 @@ struct RayRenderer::Impl {
     // cameras only search up to that band, which Embree uses to cull. With `own_hits` an active
     // camera also keeps a farther first hit when its own image sees past the nearest hit.
     void traceRay(const ViewContext& ctx, const std::vector<int>& slots, const Vec2d& px, Vec3d& d,
-                  std::vector<CameraHit>& hits, bool own_hits = false) const {
+                  std::vector<CameraHit>& hits, TraceCounts& counts, bool own_hits = false) const {
         thread_local std::vector<ActiveCamera> active;
         d = ctx.view.rayDirection(px);
         const Vec3f df = d.cast<float>();
@@ -318,8 +316,8 @@ struct RayRenderer::Impl {
             const float floor = active.front().weight * kMinRelativeWeight;
             while (active.back().weight < floor) active.pop_back();
         }
-        rays.fetch_add(1, std::memory_order_relaxed);
-        camera_rays.fetch_add(active.size(), std::memory_order_relaxed);
+        ++counts.rays;
+        counts.camera_rays += active.size();
 
         hits.clear();
         const float band = 1.0f + settings.blend.zband;
@@ -357,21 +355,17 @@ struct RayRenderer::Impl {
         return z > 0 && !withinZBand(z, float(cam.depthOf(p)), settings.blend.zband);
     }
 
-    // Colour of camera `slot` at a hit: projected into its image and sampled on the surfel's
-    // surface; the surfel's own pixel when the neighbourhood disagrees.
-    // The colour weight of a hit relative to its disk weight: colours mixed across a depth
-    // edge yield to clean ones of other cameras, and cameras that sample the surface more
-    // coarsely than the view (dissertation §4.5, detail) yield to finer ones: a camera whose
-    // pixels cover k times the view pixel's area on the surface weighs k^-2.
-    double colourFactor(const ViewContext& ctx, const CameraHit& hit, const Vec3d& d,
+    // The blending weight of a hit's colour (blend.h): its disk weight × detail × edge
+    // confidence, the detail from the view pixel's footprint on the surfel against the
+    // camera pixel's (the surfel radius).
+    double colourWeight(const ViewContext& ctx, const CameraHit& hit, const Vec3d& d,
                         double pixel_angle, float confidence) const {
         const SurfelSet& surfels = ctx.scenes[hit.slot]->surfels();
         const double cos_view =
             std::max(kMinCosine, std::abs(double(surfels.normal(hit.surfel).dot(d.cast<float>()))));
         const double view_footprint = 0.5 * hit.t * pixel_angle / cos_view;
-        const double ratio = std::min(1.0, view_footprint / surfels.radius(hit.surfel));
-        const double area_ratio = ratio * ratio;
-        return (kEdgeColourWeight + (1 - kEdgeColourWeight) * confidence) * area_ratio * area_ratio;
+        return sampleWeight(double(hit.weight), view_footprint / surfels.radius(hit.surfel),
+                            confidence);
     }
 
     // Colour of camera `slot` at a hit, and the hit moved onto that camera's depth map: the
@@ -424,8 +418,8 @@ struct RayRenderer::Impl {
     }
 };
 
-RayRenderer::RayRenderer(const LightField& light_field, RaySettings settings)
-    : m_impl(std::make_unique<Impl>(light_field, settings)) {}
+RayRenderer::RayRenderer(std::shared_ptr<const LightField> light_field, RaySettings settings)
+    : m_impl(std::make_unique<Impl>(std::move(light_field), settings)) {}
 
 RayRenderer::~RayRenderer() = default;
 
@@ -438,19 +432,18 @@ Film RayRenderer::render(const Camera& view) const {
 
     // Blended colour, depth and weight of the ray through a continuous pixel position;
     // false for a miss.
-    const auto shade = [&](const std::vector<int>& slots, const Vec2d& px, double pixel_angle,
-                           double* rgb_out, double* depth_out, double* weight_out,
-                           bool own_hits = false) {
+    const auto shade = [&](const std::vector<int>& slots, TraceCounts& counts, const Vec2d& px,
+                           double pixel_angle, double* rgb_out, double* depth_out,
+                           double* weight_out, bool own_hits = false) {
         thread_local std::vector<CameraHit> hits;
         Vec3d d;
-        impl.traceRay(ctx, slots, px, d, hits, own_hits);
+        impl.traceRay(ctx, slots, px, d, hits, counts, own_hits);
         if (hits.empty()) return false;
         double sum[3] = {0, 0, 0}, t_sum = 0, w_sum = 0, colour_sum = 0;
         for (CameraHit& h : hits) {
             float rgb[3];
             const float confidence = impl.sampleHit(ctx, h, d, rgb);
-            const double cw =
-                double(h.weight) * impl.colourFactor(ctx, h, d, pixel_angle, confidence);
+            const double cw = impl.colourWeight(ctx, h, d, pixel_angle, confidence);
             for (int k = 0; k < 3; ++k) sum[k] += cw * rgb[k];
             colour_sum += cw;
             t_sum += double(h.weight) * h.t;
@@ -463,10 +456,11 @@ Film RayRenderer::render(const Camera& view) const {
     };
 
     // Pass 1: the ray through each pixel centre gives colour, depth and weight.
-    impl.forEachPixel(ctx, [&](int x, int y, const std::vector<int>& slots) {
+    impl.forEachPixel(ctx, [&](int x, int y, const std::vector<int>& slots, TraceCounts& counts) {
         const std::size_t p = std::size_t(y) * view.width + x;
         double rgb[3], depth, weight;
-        if (!shade(slots, {x + 0.5, y + 0.5}, pixelAngle(view, x, y), rgb, &depth, &weight)) {
+        if (!shade(slots, counts, {x + 0.5, y + 0.5}, pixelAngle(view, x, y), rgb, &depth,
+                   &weight)) {
             film.holes[p] = 1;
             return;
         }
@@ -484,15 +478,15 @@ Film RayRenderer::render(const Camera& view) const {
     if (n <= 1) return film;
     const Image centre_depth = film.depth;
     const float threshold = impl.settings.surfels.edge_threshold;
-    impl.forEachPixel(ctx, [&](int x, int y, const std::vector<int>& slots) {
+    impl.forEachPixel(ctx, [&](int x, int y, const std::vector<int>& slots, TraceCounts& counts) {
         if (centre_depth.at(x, y) == 0 || !onDepthEdge(centre_depth, x, y, threshold)) return;
         const double angle = pixelAngle(view, x, y);
         double sum[3] = {0, 0, 0}, rgb[3], depth, weight;
         int samples = 0;
         for (int j = 0; j < n; ++j) {
             for (int i = 0; i < n; ++i) {
-                if (!shade(slots, {x + (i + 0.5) / n, y + (j + 0.5) / n}, angle, rgb, &depth,
-                           &weight, true))
+                if (!shade(slots, counts, {x + (i + 0.5) / n, y + (j + 0.5) / n}, angle, rgb,
+                           &depth, &weight, true))
                     continue;
                 for (int k = 0; k < 3; ++k) sum[k] += rgb[k];
                 ++samples;
@@ -511,10 +505,10 @@ std::size_t RayRenderer::traceOnly(const Camera& view) const {
     // The same first-hit queries as render(): the centre rays, then the edge pixels' rays.
     Image depth(view.width, view.height, 1);
     const bool planar = view.projection == Projection::Perspective;
-    impl.forEachPixel(ctx, [&](int x, int y, const std::vector<int>& slots) {
+    impl.forEachPixel(ctx, [&](int x, int y, const std::vector<int>& slots, TraceCounts& counts) {
         thread_local std::vector<CameraHit> hits;
         Vec3d d;
-        impl.traceRay(ctx, slots, {x + 0.5, y + 0.5}, d, hits);
+        impl.traceRay(ctx, slots, {x + 0.5, y + 0.5}, d, hits, counts);
         for (const CameraHit& h : hits) {
             const float z = h.t * float(planar ? d.dot(view.axis()) : 1.0);
             depth.at(x, y) = std::max(depth.at(x, y), z);
@@ -524,13 +518,14 @@ std::size_t RayRenderer::traceOnly(const Camera& view) const {
     const int n = impl.settings.edge_samples_per_axis;
     if (n <= 1) return hit_count.load();
     const float threshold = impl.settings.surfels.edge_threshold;
-    impl.forEachPixel(ctx, [&](int x, int y, const std::vector<int>& slots) {
+    impl.forEachPixel(ctx, [&](int x, int y, const std::vector<int>& slots, TraceCounts& counts) {
         if (depth.at(x, y) == 0 || !onDepthEdge(depth, x, y, threshold)) return;
         thread_local std::vector<CameraHit> hits;
         Vec3d d;
         for (int j = 0; j < n; ++j) {
             for (int i = 0; i < n; ++i) {
-                impl.traceRay(ctx, slots, {x + (i + 0.5) / n, y + (j + 0.5) / n}, d, hits, true);
+                impl.traceRay(ctx, slots, {x + (i + 0.5) / n, y + (j + 0.5) / n}, d, hits, counts,
+                              true);
                 hit_count.fetch_add(hits.size(), std::memory_order_relaxed);
             }
         }
@@ -559,9 +554,13 @@ void RayRenderer::prepare(const std::vector<Camera>& views) const {
     if (m_impl->cache.fits(all)) (void)m_impl->cache.acquire(all);
 }
 
-RayStats RayRenderer::stats() const {
+const BlendSettings& RayRenderer::blend() const {
+    return m_impl->settings.blend;
+}
+
+RenderStats RayRenderer::stats() const {
     const SceneCache::Stats cache = m_impl->cache.stats();
-    RayStats s;
+    RenderStats s;
     s.rays = m_impl->rays.load();
     s.camera_rays = m_impl->camera_rays.load();
     s.scene_builds = cache.builds;

@@ -1,0 +1,54 @@
+#pragma once
+// The blending policy both renderers share: which samples of one output pixel blend (the
+// z-band), how much each weighs (disk window × detail × edge confidence), and the same-surface
+// rule behind both. The renderers differ only in how they find a pixel's samples: the ray
+// renderer by first hits of surfels, the forward warper by projecting every input pixel.
+
+#include <algorithm>
+
+#include "odibr/disk_window.h"
+
+namespace odibr {
+
+// Neighbouring depths that differ by more than this fraction lie on different surfaces. The
+// z-band, the surfels' and the edge fixer's edge tests and the inpainter's background test all
+// use it.
+constexpr float kSameSurfaceThreshold = 0.05f;
+constexpr float kDefaultZBand = kSameSurfaceThreshold;
+
+// Whether two depths belong to the same surface under the relative-jump rule.
+[[nodiscard]] inline bool sameSurface(float a, float b, float threshold) {
+    const float lo = a < b ? a : b, hi = a < b ? b : a;
+    return hi - lo <= threshold * lo;
+}
+
+// The z-band rule: of the samples that land on one output pixel the nearest wins, and those
+// within a relative band behind it blend with it.
+[[nodiscard]] inline bool withinZBand(float z, float z_front, float band) {
+    return z <= z_front * (1.0f + band);
+}
+
+// Relative weight of a colour sampled wholly from pixels that touch a depth edge: such
+// colours mix both sides of the edge and yield to clean ones of other cameras.
+constexpr double kEdgeColourWeight = 0.1;
+
+// The blending weight of one sample (dissertation §4.5–4.6):
+//   window:     the camera's disk-window weight for the ray;
+//   footprint:  the view pixel's footprint on the surface over the camera pixel's; a camera
+//               that samples the surface k times more coarsely than the view (footprint
+//               1/k) blurs it and weighs k^-4 (its pixel area, squared);
+//   confidence: the share of the sample's colour taken from pixels untouched by depth edges.
+[[nodiscard]] inline double sampleWeight(double window, double footprint, double confidence) {
+    const double ratio = std::min(1.0, footprint);
+    const double area_ratio = ratio * ratio;
+    return window *
+           ((kEdgeColourWeight + (1 - kEdgeColourWeight) * confidence) * area_ratio * area_ratio);
+}
+
+// How the renderers weigh and keep samples.
+struct BlendSettings {
+    DiskWindow window;
+    float zband = kDefaultZBand;
+};
+
+}  // namespace odibr

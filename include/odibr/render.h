@@ -1,0 +1,136 @@
+#pragma once
+// The render pipeline: options in, rendered views and a report out. The command line, the
+// player, the extension job, the bench, the tests and the Python module all render through
+// it:
+//   makeRenderer(light_field, options, views)   one renderer (ray or warp) for a set of views
+//   renderViews(light_field, views, options)    that, plus inpainting, per view, and a report
+//   renderToFolder(request, options)            the light field loaded from and the views
+//                                               written to folders, as `odibr render` does
+// Options are validated here: a bad value throws odibr::Error naming the option's field.
+
+#include <cstddef>
+#include <filesystem>
+#include <functional>
+#include <memory>
+#include <optional>
+#include <string>
+#include <vector>
+
+#include "odibr/blend.h"
+#include "odibr/camera_json.h"
+#include "odibr/film.h"
+#include "odibr/inpaint.h"
+#include "odibr/lightfield.h"
+#include "odibr/preprocess.h"
+#include "odibr/renderer.h"
+
+namespace odibr {
+
+enum class Method { Ray, Warp };
+[[nodiscard]] const char* methodName(Method method);
+[[nodiscard]] std::optional<Method> methodFromName(const std::string& name);  // "ray" | "warp"
+
+// How the forward warper splats a projected pixel:
+//   nearest: the pixel containing the projection;
+//   four:    the four pixels whose centres surround it;
+//   hybrid:  both, but a pixel that any projection landed in keeps only those (the
+//            order-independent form of "fill the four neighbours when empty, always
+//            overwrite the nearest").
+enum class Rounding { Nearest, Four, Hybrid };
+[[nodiscard]] const char* roundingName(Rounding rounding);
+[[nodiscard]] std::optional<Rounding> roundingFromName(const std::string& name);
+
+struct SurfelSettings {
+    // Neighbours whose depths differ by more than this fraction lie on different surfaces.
+    float edge_threshold = kSameSurfaceThreshold;
+    // Largest disc radius as a multiple of the camera-facing footprint (1 / cos 80°).
+    float max_stretch = 5.76f;
+};
+
+// The surfel-scene budget when none is given: a share of physical memory that leaves room for
+// images and the rest of the process.
+[[nodiscard]] std::size_t defaultMemoryBudget();
+
+struct RenderOptions {
+    Method method = Method::Ray;
+    // window.radius 0 chooses the radius from the views (chooseAutoRadius).
+    BlendSettings blend;
+    // Ray renderer only; its blend and memory budget are taken from the fields here.
+    SurfelSettings surfels;
+    int tile_size = 16;
+    int edge_samples_per_axis = 3;
+    // Forward warper only.
+    Rounding rounding = Rounding::Hybrid;
+    Inpaint inpaint = Inpaint::None;
+    bool fix_edges = false;  // recolour input pixels across depth edges first (the pipeline's)
+    std::size_t max_memory_bytes = 0;  // surfel-scene budget; 0 = defaultMemoryBudget()
+    int threads = 0;                   // worker threads; 0 = all cores
+};
+
+// Throws odibr::Error naming the field ("zband", "window.radius", ...) of a value out of range.
+void validate(const RenderOptions& options);
+
+// The disk radius a render of `views` uses: the options' own, else the auto radius.
+[[nodiscard]] RadiusChoice radiusFor(const LightField& light_field,
+                                     const std::vector<Camera>& views, const BlendSettings& blend);
+
+// A renderer of the options' method for these views: the radius is chosen for them when the
+// options leave it to auto, and the ray renderer builds the scenes they need (refusing, before
+// anything is built, a view whose scenes alone exceed the memory budget). The renderer shares
+// ownership of the light field.
+[[nodiscard]] std::unique_ptr<Renderer> makeRenderer(std::shared_ptr<const LightField> light_field,
+                                                     const RenderOptions& options,
+                                                     const std::vector<Camera>& views);
+
+struct ViewReport {
+    std::string name;
+    double seconds = 0;  // rendering
+    double hole_fraction = 0;
+    std::size_t filled_pixels = 0;  // by inpainting
+};
+
+struct RenderReport {
+    Method method = Method::Ray;
+    RenderOptions options;
+    RadiusChoice radius;
+    bool radius_auto = true;
+    std::size_t inputs = 0;
+    double setup_seconds = 0;  // loading, edge fixing, radius choice and scene builds
+    std::optional<EdgeFixStats> edge_fix;
+    std::vector<ViewReport> views;
+    std::optional<RenderStats> ray;  // the ray renderer's statistics
+};
+
+// Receives each view as it is rendered (inpainted as the options say; the hole mask stays the
+// renderer's). `index` counts the views from 0.
+using ViewSink = std::function<void(std::size_t index, const Camera& view, const Film& film,
+                                    const ViewReport& report)>;
+
+// Renders every view of `views` from a light field in memory.
+[[nodiscard]] RenderReport renderViews(std::shared_ptr<const LightField> light_field,
+                                       const std::vector<Camera>& views,
+                                       const RenderOptions& options, const ViewSink& sink = {});
+
+// `odibr render`: the light field loaded from a folder (only `inputs`, when given), its depth
+// edges fixed when the options say so, every view rendered and written to `out` as a light
+// field (cameras.json beside <Name>.png, <Name>_depth.exr, <Name>_holes.png) with report.json.
+struct FolderRender {
+    std::filesystem::path light_field;
+    std::vector<std::string> inputs;
+    std::vector<CameraEntry> views;
+    std::filesystem::path out;
+    bool disk_pattern = false;  // also <Name>_disks.png: whose disk window each pixel sees
+    // Called once set-up is done, and after each view is written.
+    std::function<void(const RenderReport&)> on_setup;
+    std::function<void(const ViewReport&)> on_view;
+};
+RenderReport renderToFolder(const FolderRender& request, const RenderOptions& options);
+
+// The report as `odibr render` writes it to report.json.
+[[nodiscard]] std::string reportJson(const RenderReport& report);
+
+// Each view as the six faces of its cubemap, at the view's angular resolution, named
+// <Name>_px, _nx, _py, _ny, _pz, _nz.
+[[nodiscard]] std::vector<CameraEntry> cubemapFacesOf(const std::vector<CameraEntry>& views);
+
+}  // namespace odibr

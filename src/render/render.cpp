@@ -1,0 +1,264 @@
+#include "odibr/render.h"
+
+#include <tbb/global_control.h>
+
+#include <chrono>
+#include <cmath>
+#include <nlohmann/json.hpp>
+
+#include "odibr/atomic_file.h"
+#include "odibr/cube_faces.h"
+#include "odibr/disk_pattern.h"
+#include "odibr/error.h"
+#include "odibr/image_io.h"
+#include "odibr/interrupt.h"
+#include "ray/ray_renderer.h"
+#include "warp/forward_warper.h"
+
+namespace odibr {
+
+namespace fs = std::filesystem;
+
+namespace {
+
+double secondsSince(std::chrono::steady_clock::time_point start) {
+    return std::chrono::duration<double>(std::chrono::steady_clock::now() - start).count();
+}
+
+// A limit on TBB's workers while it lives; none for 0.
+std::unique_ptr<tbb::global_control> threadLimit(int threads) {
+    if (threads <= 0) return nullptr;
+    return std::make_unique<tbb::global_control>(tbb::global_control::max_allowed_parallelism,
+                                                 std::size_t(threads));
+}
+
+void require(bool ok, const std::string& field, const std::string& value,
+             const std::string& reason) {
+    if (!ok) throw Error("", field, value, reason);
+}
+
+}  // namespace
+
+const char* methodName(Method method) {
+    return method == Method::Warp ? "warp" : "ray";
+}
+
+std::optional<Method> methodFromName(const std::string& name) {
+    if (name == "ray") return Method::Ray;
+    if (name == "warp") return Method::Warp;
+    return std::nullopt;
+}
+
+const char* roundingName(Rounding rounding) {
+    switch (rounding) {
+        case Rounding::Nearest:
+            return "nearest";
+        case Rounding::Four:
+            return "four";
+        case Rounding::Hybrid:
+            return "hybrid";
+    }
+    return "?";
+}
+
+std::optional<Rounding> roundingFromName(const std::string& name) {
+    if (name == "nearest") return Rounding::Nearest;
+    if (name == "four") return Rounding::Four;
+    if (name == "hybrid") return Rounding::Hybrid;
+    return std::nullopt;
+}
+
+void validate(const RenderOptions& o) {
+    require(o.blend.zband >= 0 && std::isfinite(o.blend.zband), "zband",
+            std::to_string(o.blend.zband), "expected a finite number >= 0");
+    require(o.blend.window.radius >= 0 && std::isfinite(o.blend.window.radius), "window.radius",
+            std::to_string(o.blend.window.radius), "expected a length >= 0 (0 = auto)");
+    require(o.edge_samples_per_axis >= 1 && o.edge_samples_per_axis <= 8, "edge_samples_per_axis",
+            std::to_string(o.edge_samples_per_axis), "expected 1 to 8");
+    require(o.tile_size >= 1, "tile_size", std::to_string(o.tile_size), "expected >= 1");
+    require(o.threads >= 0, "threads", std::to_string(o.threads), "expected >= 0 (0 = all cores)");
+    require(o.surfels.edge_threshold > 0 && std::isfinite(o.surfels.edge_threshold),
+            "surfels.edge_threshold", std::to_string(o.surfels.edge_threshold),
+            "expected a finite number > 0");
+    require(o.surfels.max_stretch >= 1 && std::isfinite(o.surfels.max_stretch),
+            "surfels.max_stretch", std::to_string(o.surfels.max_stretch),
+            "expected a finite number >= 1");
+}
+
+RadiusChoice radiusFor(const LightField& light_field, const std::vector<Camera>& views,
+                       const BlendSettings& blend) {
+    if (blend.window.radius > 0) {
+        RadiusChoice fixed;
+        fixed.radius = blend.window.radius;
+        return fixed;
+    }
+    require(!views.empty(), "window.radius", "auto", "no views to choose the radius for");
+    return chooseAutoRadius(light_field.cameras(), views, blend.window.falloff);
+}
+
+std::unique_ptr<Renderer> makeRenderer(std::shared_ptr<const LightField> light_field,
+                                       const RenderOptions& options,
+                                       const std::vector<Camera>& views) {
+    validate(options);
+    require(light_field != nullptr, "light_field", "null", "no light field to render from");
+    const double radius = radiusFor(*light_field, views, options.blend).radius;
+    if (options.method == Method::Warp) {
+        BlendSettings blend = options.blend;
+        blend.window.radius = radius;
+        return std::make_unique<ForwardWarper>(std::move(light_field), blend, options.rounding);
+    }
+    return std::make_unique<RayRenderer>(std::move(light_field), raySettingsOf(options, radius));
+}
+
+namespace {
+
+// The rendering half of a run: the renderer made and prepared, every view rendered, inpainted
+// and handed to the sink. `report` already holds what set-up measured.
+void renderInto(RenderReport& report, std::shared_ptr<const LightField> light_field,
+                const std::vector<Camera>& views, const RenderOptions& options,
+                std::chrono::steady_clock::time_point start,
+                const std::function<void(const RenderReport&)>& on_setup, const ViewSink& sink) {
+    report.method = options.method;
+    report.options = options;
+    report.inputs = light_field->views.size();
+    report.radius = radiusFor(*light_field, views, options.blend);
+    report.radius_auto = !(options.blend.window.radius > 0);
+    RenderOptions chosen = options;
+    chosen.blend.window.radius = report.radius.radius;
+    const std::unique_ptr<Renderer> renderer = makeRenderer(std::move(light_field), chosen, views);
+    renderer->prepare(views);
+    report.setup_seconds = secondsSince(start);
+    if (on_setup) on_setup(report);
+
+    for (std::size_t i = 0; i < views.size(); ++i) {
+        const auto view_start = std::chrono::steady_clock::now();
+        Film film = renderer->render(views[i]);
+        ViewReport view;
+        view.name = views[i].name;
+        view.seconds = secondsSince(view_start);
+        // Filling leaves the hole mask as rendered, so holes and psnr_valid stay the renderer's.
+        view.filled_pixels = options.inpaint == Inpaint::Depth ? fillHoles(film) : 0;
+        view.hole_fraction = film.holeFraction();
+        if (sink) sink(i, views[i], film, view);
+        report.views.push_back(view);
+    }
+    if (options.method == Method::Ray) report.ray = renderer->stats();
+}
+
+}  // namespace
+
+RenderReport renderViews(std::shared_ptr<const LightField> light_field,
+                         const std::vector<Camera>& views, const RenderOptions& options,
+                         const ViewSink& sink) {
+    validate(options);
+    require(light_field != nullptr, "light_field", "null", "no light field to render from");
+    const auto limit = threadLimit(options.threads);
+    const auto start = std::chrono::steady_clock::now();
+    RenderReport report;
+    if (options.fix_edges) {
+        auto fixed = std::make_shared<LightField>(*light_field);
+        report.edge_fix = fixDepthEdges(*fixed);
+        light_field = std::move(fixed);
+    }
+    renderInto(report, std::move(light_field), views, options, start, {}, sink);
+    return report;
+}
+
+RenderReport renderToFolder(const FolderRender& request, const RenderOptions& options) {
+    validate(options);
+    // Everything that can fail on bad input happens before the output folder is touched.
+    if (fs::exists(request.out) && !fs::is_directory(request.out)) {
+        throw Error("", "out", request.out.string(), "exists and is not a folder");
+    }
+    const auto limit = threadLimit(options.threads);
+    const auto start = std::chrono::steady_clock::now();
+    RenderReport report;
+    auto light_field =
+        std::make_shared<LightField>(loadLightField(request.light_field, request.inputs));
+    if (options.fix_edges) report.edge_fix = fixDepthEdges(*light_field);
+    std::vector<Camera> views;
+    for (const CameraEntry& entry : request.views) views.push_back(entry.camera);
+
+    CameraList written;
+    written.content_name = "odibr render of " + light_field->content_name;
+    const std::vector<Camera> inputs = light_field->cameras();
+    const auto write = [&](std::size_t index, const Camera& view, const Film& film,
+                           const ViewReport& view_report) {
+        writeFilm(request.out, view.name, film);
+        if (request.disk_pattern) {
+            BlendSettings blend = options.blend;
+            blend.window.radius = report.radius.radius;
+            writeImageFile(request.out / (view.name + "_disks.png"),
+                           diskPattern(view, inputs, blend.window), SampleType::Uint8);
+        }
+        CameraEntry entry = request.views[index];
+        const FilmFiles files = filmFilesOf(view.name);
+        entry.color_file = files.color;
+        entry.depth_file = files.depth;
+        entry.bit_depth_color = 8;
+        written.cameras.push_back(entry);
+        if (request.on_view) request.on_view(view_report);
+    };
+    const auto on_setup = [&](const RenderReport& so_far) {
+        fs::create_directories(request.out);
+        if (request.on_setup) request.on_setup(so_far);
+    };
+    renderInto(report, std::move(light_field), views, options, start, on_setup, write);
+    writeCameraList(request.out / "cameras.json", written);
+    nlohmann::json json = nlohmann::json::parse(reportJson(report));
+    if (request.disk_pattern) json["debug"] = {"disk-pattern"};
+    writeTextAtomically(request.out / "report.json", json.dump(1) + "\n");
+    return report;
+}
+
+std::string reportJson(const RenderReport& report) {
+    const RenderOptions& o = report.options;
+    nlohmann::json views = nlohmann::json::array();
+    for (const ViewReport& v : report.views) {
+        views.push_back(
+            {{"name", v.name}, {"seconds", v.seconds}, {"hole_fraction", v.hole_fraction}});
+        if (o.inpaint != Inpaint::None) views.back()["filled_pixels"] = v.filled_pixels;
+    }
+    nlohmann::json json = {{"method", methodName(report.method)},
+                           {"setup_seconds", report.setup_seconds},
+                           {"falloff", falloffName(o.blend.window.falloff)},
+                           {"radius", report.radius.radius},
+                           {"radius_auto", report.radius_auto},
+                           {"zband", o.blend.zband},
+                           {"rounding", roundingName(o.rounding)},
+                           {"inputs", report.inputs},
+                           {"inpaint", inpaintName(o.inpaint)},
+                           {"fix_edges", o.fix_edges},
+                           {"debug", nlohmann::json::array()},
+                           {"views", views}};
+    if (report.edge_fix) {
+        json["edge_fix"] = {{"edge_pixels", report.edge_fix->edge_pixels},
+                            {"foreground_fixed", report.edge_fix->foreground_fixed},
+                            {"background_fixed", report.edge_fix->background_fixed}};
+    }
+    if (report.ray) {
+        const RenderStats& s = *report.ray;
+        json["ray"] = {
+            {"scene_builds", s.scene_builds},
+            {"surfels", s.surfels},
+            {"scene_bytes_peak", s.scene_bytes_peak},
+            {"build_seconds", s.build_seconds},
+            {"active_cameras_per_ray", s.rays ? double(s.camera_rays) / double(s.rays) : 0.0}};
+    }
+    return json.dump(1);
+}
+
+std::vector<CameraEntry> cubemapFacesOf(const std::vector<CameraEntry>& views) {
+    std::vector<CameraEntry> faces;
+    for (const CameraEntry& view : views) {
+        for (const Camera& face : cubeFaceCameras(view.camera, cubeFaceSize(view.camera))) {
+            CameraEntry entry = view;
+            entry.camera = face;
+            entry.depth_is_distance = false;
+            faces.push_back(entry);
+        }
+    }
+    return faces;
+}
+
+}  // namespace odibr

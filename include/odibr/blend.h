@@ -7,6 +7,7 @@
 #include <algorithm>
 
 #include "odibr/disk_window.h"
+#include "odibr/image.h"
 
 namespace odibr {
 
@@ -28,16 +29,26 @@ constexpr float kDefaultZBand = kSameSurfaceThreshold;
     return z <= z_front * (1.0f + band);
 }
 
+// Surfaces seen more obliquely than 80° count as seen at 80° wherever a footprint grows with
+// 1 / cos: the surfels' disc radii and the detail factor's view footprint.
+constexpr double kGrazingCosine = 0.17364817766693033;  // cos 80°
+
+// Whether pixel (x, y) of a depth image touches a depth edge: some 8-neighbour inside the image
+// has no valid depth or lies on another surface. Such a pixel's colour mixes both sides.
+[[nodiscard]] bool touchesDepthEdge(const Image& depth, int x, int y, float threshold);
+
 // Relative weight of a colour sampled wholly from pixels that touch a depth edge: such
 // colours mix both sides of the edge and yield to clean ones of other cameras.
 constexpr double kEdgeColourWeight = 0.1;
 
-// The blending weight of one sample (dissertation §4.5–4.6):
+// The colour weight of one sample (dissertation §4.5–4.6); its depth, and the film's weight
+// image, blend with the window weight alone:
 //   window:     the camera's disk-window weight for the ray;
 //   footprint:  the view pixel's footprint on the surface over the camera pixel's; a camera
 //               that samples the surface k times more coarsely than the view (footprint
 //               1/k) blurs it and weighs k^-4 (its pixel area, squared);
-//   confidence: the share of the sample's colour taken from pixels untouched by depth edges.
+//   confidence: the share of the sample's colour taken from pixels untouched by depth edges
+//               (touchesDepthEdge).
 [[nodiscard]] inline double sampleWeight(double window, double footprint, double confidence) {
     const double ratio = std::min(1.0, footprint);
     const double area_ratio = ratio * ratio;

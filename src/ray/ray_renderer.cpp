@@ -24,27 +24,11 @@ std::size_t defaultMemoryBudget() {
 
 namespace {
 
-// Grazing angles beyond ≈ 80° count as 80° when comparing footprints, as for surfel radii.
-constexpr double kMinCosine = 0.17;
-
 // The angular size of a pixel (its diagonal), for the footprint of a view pixel on a surface.
 double pixelAngle(const Camera& view, int x, int y) {
     return std::hypot(
         (view.rayDirection({x + 1.0, y + 0.5}) - view.rayDirection({x + 0.0, y + 0.5})).norm(),
         (view.rayDirection({x + 0.5, y + 1.0}) - view.rayDirection({x + 0.5, y + 0.0})).norm());
-}
-
-// Whether a pixel of a rendered depth image lies on a depth edge: some 8-neighbour is a hole
-// or on another surface.
-bool onDepthEdge(const Image& depth, int x, int y, float threshold) {
-    const float z = depth.at(x, y);
-    for (int ny = std::max(0, y - 1); ny <= std::min(depth.height - 1, y + 1); ++ny) {
-        for (int nx = std::max(0, x - 1); nx <= std::min(depth.width - 1, x + 1); ++nx) {
-            const float zn = depth.at(nx, ny);
-            if (zn == 0 || !sameSurface(z, zn, threshold)) return true;
-        }
-    }
-    return false;
 }
 
 // Active cameras below this fraction of a ray's strongest weight are not traced (no loss on
@@ -362,7 +346,7 @@ struct RayRenderer::Impl {
                         double pixel_angle, float confidence) const {
         const SurfelSet& surfels = ctx.scenes[hit.slot]->surfels();
         const double cos_view =
-            std::max(kMinCosine, std::abs(double(surfels.normal(hit.surfel).dot(d.cast<float>()))));
+            std::max(0.17, std::abs(double(surfels.normal(hit.surfel).dot(d.cast<float>()))));
         const double view_footprint = 0.5 * hit.t * pixel_angle / cos_view;
         return sampleWeight(double(hit.weight), view_footprint / surfels.radius(hit.surfel),
                             confidence);
@@ -479,7 +463,7 @@ Film RayRenderer::render(const Camera& view) const {
     const Image centre_depth = film.depth;
     const float threshold = impl.settings.surfels.edge_threshold;
     impl.forEachPixel(ctx, [&](int x, int y, const std::vector<int>& slots, TraceCounts& counts) {
-        if (centre_depth.at(x, y) == 0 || !onDepthEdge(centre_depth, x, y, threshold)) return;
+        if (centre_depth.at(x, y) == 0 || !touchesDepthEdge(centre_depth, x, y, threshold)) return;
         const double angle = pixelAngle(view, x, y);
         double sum[3] = {0, 0, 0}, rgb[3], depth, weight;
         int samples = 0;
@@ -519,7 +503,7 @@ std::size_t RayRenderer::traceOnly(const Camera& view) const {
     if (n <= 1) return hit_count.load();
     const float threshold = impl.settings.surfels.edge_threshold;
     impl.forEachPixel(ctx, [&](int x, int y, const std::vector<int>& slots, TraceCounts& counts) {
-        if (depth.at(x, y) == 0 || !onDepthEdge(depth, x, y, threshold)) return;
+        if (depth.at(x, y) == 0 || !touchesDepthEdge(depth, x, y, threshold)) return;
         thread_local std::vector<CameraHit> hits;
         Vec3d d;
         for (int j = 0; j < n; ++j) {

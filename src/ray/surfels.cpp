@@ -45,19 +45,6 @@ class ViewGeometry {
         return std::nullopt;
     }
 
-    // Whether some 8-neighbour inside the image is missing or on another surface.
-    [[nodiscard]] bool touchesEdge(int x, int y, float threshold) const {
-        const float z = depth(x, y);
-        for (int dy = -1; dy <= 1; ++dy) {
-            for (int dx = -1; dx <= 1; ++dx) {
-                const int nx = x + dx, ny = y + dy;
-                if (nx < 0 || ny < 0 || nx >= m_w || ny >= m_h) continue;
-                if (!valid(nx, ny) || !sameSurface(z, depth(nx, ny), threshold)) return true;
-            }
-        }
-        return false;
-    }
-
     // Whether pixel (nx, ny) lies beyond a depth edge from a pixel at depth z: missing, or on
     // a farther surface.
     [[nodiscard]] bool beyondEdge(int nx, int ny, float z, float threshold) const {
@@ -197,7 +184,7 @@ SurfelSet buildSurfels(const View& view, const Vec3d& origin, const SurfelSettin
             nn[0] = float(n_world.x()), nn[1] = float(n_world.y()), nn[2] = float(n_world.z());
             const std::uint32_t pixel = std::uint32_t(y) * std::uint32_t(w) + std::uint32_t(x);
             std::memcpy(&nn[3], &pixel, sizeof pixel);
-            if (geometry.touchesEdge(x, y, settings.edge_threshold)) {
+            if (touchesDepthEdge(view.depth, x, y, settings.edge_threshold)) {
                 set.pixel_flags[pixel] = kEdgePixel;
             }
             ++slot;

@@ -41,19 +41,26 @@ constexpr double kGrazingCosine = 0.17364817766693033;  // cos 80°
 // colours mix both sides of the edge and yield to clean ones of other cameras.
 constexpr double kEdgeColourWeight = 0.1;
 
-// The colour weight of one sample (dissertation §4.5–4.6); its depth, and the film's weight
-// image, blend with the window weight alone:
+// The blending weights of one sample (dissertation §4.5–4.6), from
 //   window:     the camera's disk-window weight for the ray;
 //   footprint:  the view pixel's footprint on the surface over the camera pixel's; a camera
 //               that samples the surface k times more coarsely than the view (footprint
 //               1/k) blurs it and weighs k^-4 (its pixel area, squared);
 //   confidence: the share of the sample's colour taken from pixels untouched by depth edges
 //               (touchesDepthEdge).
-[[nodiscard]] inline double sampleWeight(double window, double footprint, double confidence) {
+// Colour blends with window × detail × edge confidence; depth (and the film's weight image)
+// with window × detail, since a colour mixed across an edge still lies on the hit surface.
+struct SampleWeights {
+    double colour;
+    double depth;
+};
+[[nodiscard]] inline SampleWeights sampleWeights(double window, double footprint,
+                                                 double confidence) {
     const double ratio = std::min(1.0, footprint);
     const double area_ratio = ratio * ratio;
-    return window *
-           ((kEdgeColourWeight + (1 - kEdgeColourWeight) * confidence) * area_ratio * area_ratio);
+    return {window * ((kEdgeColourWeight + (1 - kEdgeColourWeight) * confidence) * area_ratio *
+                      area_ratio),
+            window * (area_ratio * area_ratio)};
 }
 
 // How the renderers weigh and keep samples.

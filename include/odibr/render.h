@@ -43,8 +43,8 @@ enum class Rounding { Nearest, Four, Hybrid };
 struct SurfelSettings {
     // Neighbours whose depths differ by more than this fraction lie on different surfaces.
     float edge_threshold = kSameSurfaceThreshold;
-    // Largest disc radius as a multiple of the camera-facing footprint (1 / cos 80°).
-    float max_stretch = 5.76f;
+    // Largest disc radius as a multiple of the camera-facing footprint.
+    float max_stretch = float(1 / kGrazingCosine);
 };
 
 // The surfel-scene budget when none is given: a share of physical memory that leaves room for

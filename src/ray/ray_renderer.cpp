@@ -339,17 +339,16 @@ struct RayRenderer::Impl {
         return z > 0 && !withinZBand(z, float(cam.depthOf(p)), settings.blend.zband);
     }
 
-    // The blending weight of a hit's colour (blend.h): its disk weight × detail × edge
-    // confidence, the detail from the view pixel's footprint on the surfel against the
-    // camera pixel's (the surfel radius).
-    double colourWeight(const ViewContext& ctx, const CameraHit& hit, const Vec3d& d,
-                        double pixel_angle, float confidence) const {
+    // The blending weights of a hit (blend.h), the detail from the view pixel's footprint on
+    // the surfel against the camera pixel's (the surfel radius).
+    SampleWeights weightsOf(const ViewContext& ctx, const CameraHit& hit, const Vec3d& d,
+                            double pixel_angle, float confidence) const {
         const SurfelSet& surfels = ctx.scenes[hit.slot]->surfels();
-        const double cos_view =
-            std::max(0.17, std::abs(double(surfels.normal(hit.surfel).dot(d.cast<float>()))));
+        const double cos_view = std::max(
+            kGrazingCosine, std::abs(double(surfels.normal(hit.surfel).dot(d.cast<float>()))));
         const double view_footprint = 0.5 * hit.t * pixel_angle / cos_view;
-        return sampleWeight(double(hit.weight), view_footprint / surfels.radius(hit.surfel),
-                            confidence);
+        return sampleWeights(double(hit.weight), view_footprint / surfels.radius(hit.surfel),
+                             confidence);
     }
 
     // Colour of camera `slot` at a hit, and the hit moved onto that camera's depth map: the
@@ -427,11 +426,11 @@ Film RayRenderer::render(const Camera& view) const {
         for (CameraHit& h : hits) {
             float rgb[3];
             const float confidence = impl.sampleHit(ctx, h, d, rgb);
-            const double cw = impl.colourWeight(ctx, h, d, pixel_angle, confidence);
-            for (int k = 0; k < 3; ++k) sum[k] += cw * rgb[k];
-            colour_sum += cw;
-            t_sum += double(h.weight) * h.t;
-            w_sum += h.weight;
+            const SampleWeights w = impl.weightsOf(ctx, h, d, pixel_angle, confidence);
+            for (int k = 0; k < 3; ++k) sum[k] += w.colour * rgb[k];
+            colour_sum += w.colour;
+            t_sum += w.depth * h.t;
+            w_sum += w.depth;
         }
         for (int k = 0; k < 3; ++k) rgb_out[k] = sum[k] / colour_sum;
         *depth_out = (t_sum / w_sum) * (planar ? d.dot(view_axis) : 1.0);

@@ -161,8 +161,12 @@ Film ForwardWarper::render(const Camera& view) const {
             const double footprint =
                 (p_view.norm() * std::sqrt(view.pixelSolidAngle(*px))) /
                 (p_in.norm() * std::sqrt(in.pixelSolidAngle({x + 0.5, y + 0.5})));
-            visit(*px, float(view.depthOf(p_view)), sampleWeight(window_weight, footprint, 1.0),
-                  color_row + 3 * x);
+            // A splatted pixel is its own colour sample, so it counts as clean: with the edge
+            // confidence of pixels that touch a depth edge the baseline lost 0.09-0.17 dB
+            // psnr_valid (data/classroom_front, classroom_ico42_256). Colour and depth weights
+            // are then equal.
+            const double weight = sampleWeights(window_weight, footprint, 1.0).depth;
+            visit(*px, float(view.depthOf(p_view)), weight, color_row + 3 * x);
         }
     };
     const auto forEachRow = [&](auto&& per_row) {

@@ -1,6 +1,7 @@
 #pragma once
-// The only place odibr talks to Embree: an RAII device, and one scene of oriented-disc
-// points per input view whose buffers are shared with (not copied from) its SurfelSet.
+// The only place odibr talks to Embree: an RAII device that turns Embree's errors into
+// exceptions, and one scene of oriented-disc points per input view whose buffers are shared
+// with (not copied from) its SurfelSet.
 
 #include <embree3/rtcore.h>
 
@@ -23,20 +24,35 @@ class EmbreeDevice {
     // Bytes Embree holds right now on this device (BVHs and its own buffers).
     [[nodiscard]] std::ptrdiff_t bytesInUse() const { return m_bytes.load(); }
 
+    // Throws std::runtime_error, naming `what` and Embree's error code and message, when an
+    // Embree call of this thread on this device has failed since the last check; Embree itself
+    // only stores the code until someone asks. Clears the error.
+    void check(const char* what) const;
+
   private:
+    static void error(void* user, RTCError code, const char* message);
     static bool monitor(void* user, std::ptrdiff_t bytes, bool post);
     RTCDevice m_device = nullptr;
     std::atomic<std::ptrdiff_t> m_bytes{0};
 };
 
+struct SceneRelease {
+    void operator()(RTCScene scene) const { rtcReleaseScene(scene); }
+};
+struct GeometryRelease {
+    void operator()(RTCGeometry geometry) const { rtcReleaseGeometry(geometry); }
+};
+using SceneOwner = std::unique_ptr<RTCSceneTy, SceneRelease>;
+using GeometryOwner = std::unique_ptr<RTCGeometryTy, GeometryRelease>;
+
 class SurfelScene {
   public:
+    // Throws std::runtime_error when Embree fails; what it made so far is released.
     SurfelScene(const EmbreeDevice& device, SurfelSet surfels);
-    ~SurfelScene();
     SurfelScene(const SurfelScene&) = delete;
     SurfelScene& operator=(const SurfelScene&) = delete;
 
-    [[nodiscard]] RTCScene handle() const { return m_scene; }
+    [[nodiscard]] RTCScene handle() const { return m_scene.get(); }
     [[nodiscard]] const SurfelSet& surfels() const { return m_surfels; }
     // Surfel buffers plus the BVH Embree built for them.
     [[nodiscard]] std::size_t bytes() const { return m_surfels.bytes() + m_bvh_bytes; }
@@ -58,7 +74,7 @@ class SurfelScene {
         rh.ray.flags = 0;
         rh.ray.time = 0.0f;
         rh.hit.geomID = RTC_INVALID_GEOMETRY_ID;
-        rtcIntersect1(m_scene, &context, &rh);
+        rtcIntersect1(m_scene.get(), &context, &rh);
         if (rh.hit.geomID == RTC_INVALID_GEOMETRY_ID) return false;
         hit = {rh.ray.tfar, rh.hit.primID};
         return true;
@@ -66,7 +82,7 @@ class SurfelScene {
 
   private:
     SurfelSet m_surfels;
-    RTCScene m_scene = nullptr;
+    SceneOwner m_scene;  // after m_surfels: released before the buffers it shares
     std::size_t m_bvh_bytes = 0;
 };
 

@@ -20,6 +20,7 @@
 #include <utility>
 #include <vector>
 
+#include "odibr/camera_json.h"
 #include "odibr/image.h"
 #include "odibr/image_io.h"
 #include "test_support.h"
@@ -305,6 +306,20 @@ std::vector<HostileCase> catalogue() {
          T::LightField,
          set(0, "NameDepth", "/etc/passwd"),
          {"cameras.json", "camera 'a' NameDepth = \"/etc/passwd\"", "expected a relative file"}},
+        {"EquirectangularMissingHorRange",
+         T::LightField,
+         [](Fixture& f) {
+             f.cam(0)["Projection"] = "Equirectangular";
+             f.cam(0)["Ver_range"] = {-90, 90};
+         },
+         {"cameras.json", "camera 'a' Hor_range", "missing key"}},
+        {"EquirectangularMissingVerRange",
+         T::LightField,
+         [](Fixture& f) {
+             f.cam(1)["Projection"] = "Equirectangular";
+             f.cam(1)["Hor_range"] = {-180, 180};
+         },
+         {"cameras.json", "camera 'b' Ver_range", "missing key"}},
         // Colour and depth files.
         {"ColorFileMissing",
          T::LightField,
@@ -358,14 +373,18 @@ std::vector<HostileCase> catalogue() {
              writeImage(f.depth(0), kSize, kSize, 5, 2.0f, SampleType::Float);
          },
          {"a_depth.exr", "camera 'a' depth channels = 5", "expected 1 (grey)"}},
-        {"DepthRgbNotGrey",
+        {"DepthGreyRgb",
+         T::LightField,
+         [](Fixture& f) { writeImage(f.depth(0), kSize, kSize, 3, 0.5f, SampleType::Uint16); },
+         {"a_depth16.png", "camera 'a' depth channels = 3", "expected 1 (grey) or 2",
+          "not a colour image"}},
+        {"DepthNamesColorFile",
          T::LightField,
          [](Fixture& f) {
-             Image rgb(kSize, kSize, 3, 0.5f);
-             rgb.at(3, 2, 1) = 0.25f;
-             writeImageFile(f.depth(0), rgb, SampleType::Uint16);
+             f.cam(0)["NameDepth"] = "a_color.png";
+             f.cam(0)["BitDepthDepth"] = 8;
          },
-         {"a_depth16.png", "camera 'a' depth channels = 3", "pixel 3,2 is not grey"}},
+         {"a_color.png", "camera 'a' depth channels = 3", "not a colour image"}},
         {"DepthGreyAlphaNotOpaque",
          T::LightField,
          [](Fixture& f) {
@@ -557,6 +576,33 @@ TEST(HostileInputFixture, IsValid) {
     const test::CliResult eval = runOdibr(f.eval());
     EXPECT_EQ(eval.exit_code, 0) << eval.err;
     EXPECT_TRUE(fs::exists(f.eval_json));
+}
+
+// Equirectangular cameras must declare Hor_range and Ver_range; odibr's own writers (rig,
+// extension cameras, render outputs) all go through cameraListText, which writes both.
+TEST(HostileInputFixture, WrittenEquirectangularCamerasAreRead) {
+    CameraList list;
+    list.cameras.emplace_back();
+    Camera& pano = list.cameras[0].camera;
+    pano.name = "pano";
+    pano.projection = Projection::Equirectangular;
+    pano.width = 2 * kSize;
+    pano.height = kSize;
+    pano.depth_near = 0.5;
+    pano.depth_far = 10;
+    pano.hor_min_deg = -90;
+    pano.hor_max_deg = 90;
+    pano.ver_min_deg = -45;
+    pano.ver_max_deg = 30;
+    const std::string text = cameraListText(list);
+    const json written = json::parse(text)["cameras"][0];
+    EXPECT_EQ(written["Hor_range"], json({-90.0, 90.0}));
+    EXPECT_EQ(written["Ver_range"], json({-45.0, 30.0}));
+    const Camera read = parseCameraList(text, "pano.json").cameras[0].camera;
+    EXPECT_EQ(read.hor_min_deg, -90);
+    EXPECT_EQ(read.hor_max_deg, 90);
+    EXPECT_EQ(read.ver_min_deg, -45);
+    EXPECT_EQ(read.ver_max_deg, 30);
 }
 
 }  // namespace

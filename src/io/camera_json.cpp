@@ -265,8 +265,10 @@ CameraEntry readCamera(const std::string& file, const json& object, std::size_t 
             cam.distortion = {d[0], d[1], d[2], d[3], d[4]};
         }
     } else {
-        const Vec2d hor = r.has("Hor_range") ? r.numbers<2>("Hor_range") : Vec2d(-180, 180);
-        const Vec2d ver = r.has("Ver_range") ? r.numbers<2>("Ver_range") : Vec2d(-90, 90);
+        // No default: a partial panorama read as the full sphere would put every pixel in the
+        // wrong direction.
+        const Vec2d hor = r.numbers<2>("Hor_range");
+        const Vec2d ver = r.numbers<2>("Ver_range");
         if (!(hor[0] < hor[1]) || hor[1] - hor[0] > 360) {
             throw r.error("Hor_range", "expected min < max spanning at most 360 degrees");
         }

@@ -27,22 +27,33 @@ std::string fieldOf(const CameraEntry& entry, const char* what) {
     return "camera '" + entry.camera.name + "' " + what;
 }
 
+// The channel layouts a colour or depth file may have.
+struct ChannelRule {
+    int max_channels;
+    const char* reason;
+};
+constexpr ChannelRule kColourChannels{
+    4, "expected 1 (grey), 2 (grey + alpha), 3 (RGB) or 4 (RGBA) channels"};
+// Depth has one channel; a grey RGB file is refused too, as it is most often a colour image
+// named as depth.
+constexpr ChannelRule kDepthChannels{
+    2, "expected 1 (grey) or 2 (grey + alpha) channels: a depth map is not a colour image"};
+
 // The header checks shared by colour and depth, made before any pixel is decoded: the size the
-// camera declares, a channel layout odibr knows (1 grey, 2 grey + alpha, 3 RGB, 4 RGBA) and, for
-// integer files, at least the declared bits per sample.
+// camera declares, a channel layout of `rule` and, for integer files, at least the declared bits
+// per sample.
 ImageHeaderCheck headerCheck(const fs::path& file, const CameraEntry& entry, const char* what,
-                             int declared_bits, const char* bits_key) {
-    return [&file, &entry, what, declared_bits, bits_key](const ImageHeader& header) {
+                             ChannelRule rule, int declared_bits, const char* bits_key) {
+    return [&file, &entry, what, rule, declared_bits, bits_key](const ImageHeader& header) {
         const Camera& camera = entry.camera;
         if (header.width != camera.width || header.height != camera.height) {
             throw Error(file.string(), fieldOf(entry, what) + " size",
                         sizeText(header.width, header.height),
                         "the camera declares Resolution " + sizeText(camera.width, camera.height));
         }
-        if (header.channels > 4) {
+        if (header.channels > rule.max_channels) {
             throw Error(file.string(), fieldOf(entry, what) + " channels",
-                        std::to_string(header.channels),
-                        "expected 1 (grey), 2 (grey + alpha), 3 (RGB) or 4 (RGBA) channels");
+                        std::to_string(header.channels), rule.reason);
         }
         if (!header.is_float && header.bits < declared_bits) {
             throw Error(file.string(), "camera '" + camera.name + "' " + bits_key,
@@ -114,8 +125,9 @@ fs::path depthFileOf(const fs::path& dir, const CameraEntry& entry) {
 
 Image loadColor(const fs::path& file, const CameraEntry& entry) {
     const int bits = entry.bit_depth_color;
-    const StoredImage stored = readImageFile(
-        file, fieldOf(entry, "colour"), headerCheck(file, entry, "colour", bits, "BitDepthColor"));
+    const StoredImage stored =
+        readImageFile(file, fieldOf(entry, "colour"),
+                      headerCheck(file, entry, "colour", kColourChannels, bits, "BitDepthColor"));
     const Image& in = stored.image;
     const int used = in.channels <= 2 ? 1 : 3;  // alpha is ignored
     std::vector<float> values(in.pixelCount() * std::size_t(used));
@@ -147,27 +159,19 @@ Image loadColor(const fs::path& file, const CameraEntry& entry) {
 
 Image loadDepth(const fs::path& file, const CameraEntry& entry, std::size_t& invalid_count) {
     const int bits = entry.bit_depth_depth;
-    const StoredImage stored = readImageFile(
-        file, fieldOf(entry, "depth"), headerCheck(file, entry, "depth", bits, "BitDepthDepth"));
+    const StoredImage stored =
+        readImageFile(file, fieldOf(entry, "depth"),
+                      headerCheck(file, entry, "depth", kDepthChannels, bits, "BitDepthDepth"));
     const Image& in = stored.image;
     const Camera& cam = entry.camera;
-    if (in.channels != 1) {
-        // Extra channels are accepted only where they carry nothing: grey RGB (as some exporters
-        // write depth) and an opaque alpha. Anything else is ambiguous.
-        const int colours = in.channels <= 2 ? 1 : 3;
-        const bool alpha = in.channels == 2 || in.channels == 4;
-        const auto same = [](float a, float b) {
-            return a == b || (std::isnan(a) && std::isnan(b));
-        };
+    if (in.channels == 2) {
+        // A second channel is accepted only as an opaque alpha, which carries nothing.
         for (std::size_t p = 0; p < in.pixelCount(); ++p) {
-            const float* px = &in.pixels[p * in.channels];
-            const bool grey = colours == 1 || (same(px[0], px[1]) && same(px[0], px[2]));
-            if (!grey || (alpha && px[in.channels - 1] != 1.0f)) {
-                throw Error(file.string(), fieldOf(entry, "depth") + " channels",
-                            std::to_string(in.channels),
-                            std::string("expected a single-channel depth map (pixel ") +
+            if (in.pixels[p * 2 + 1] != 1.0f) {
+                throw Error(file.string(), fieldOf(entry, "depth") + " channels", "2",
+                            "expected a single-channel depth map (pixel " +
                                 std::to_string(p % in.width) + "," + std::to_string(p / in.width) +
-                                (grey ? " is not opaque)" : " is not grey)"));
+                                " is not opaque)");
             }
         }
     }

@@ -39,12 +39,24 @@ set(ODIBR_WARNINGS -Wall -Wextra)
 # The library: every module but the command line.
 file(GLOB_RECURSE ODIBR_LIB_SOURCES CONFIGURE_DEPENDS src/*.cpp)
 list(FILTER ODIBR_LIB_SOURCES EXCLUDE REGEX "/src/cli/")
-add_library(odibr_lib STATIC ${ODIBR_LIB_SOURCES})
-target_include_directories(odibr_lib PUBLIC include PRIVATE src)
+add_library(odibr_lib SHARED ${ODIBR_LIB_SOURCES})
+add_library(odibr::odibr ALIAS odibr_lib)
+target_include_directories(odibr_lib PUBLIC $<BUILD_INTERFACE:${PROJECT_SOURCE_DIR}/include>
+                                     PRIVATE src)
 target_compile_options(odibr_lib PRIVATE ${ODIBR_WARNINGS})
+# Only Eigen appears in the public headers; the rest stays inside the shared library.
 target_link_libraries(odibr_lib
-  PUBLIC Eigen3::Eigen TBB::tbb
-  PRIVATE embree PkgConfig::OIIO PkgConfig::OPENEXR nlohmann_json::nlohmann_json)
+  PUBLIC Eigen3::Eigen
+  PRIVATE embree PkgConfig::OIIO PkgConfig::OPENEXR TBB::tbb nlohmann_json::nlohmann_json)
+# Shared and position-independent, so that the Python module can link it too. Without
+# semantic interposition GCC still inlines calls between the library's own functions.
+set_target_properties(odibr_lib PROPERTIES
+  OUTPUT_NAME odibr
+  EXPORT_NAME odibr
+  POSITION_INDEPENDENT_CODE ON
+  VERSION ${PROJECT_VERSION}
+  SOVERSION ${PROJECT_VERSION_MAJOR}.${PROJECT_VERSION_MINOR})
+target_compile_options(odibr_lib PRIVATE $<$<CXX_COMPILER_ID:GNU>:-fno-semantic-interposition>)
 # Optional: extension jobs share their views across MPI ranks when MPI is installed.
 find_package(MPI COMPONENTS CXX QUIET)
 if(MPI_CXX_FOUND)
@@ -57,7 +69,7 @@ endif()
 add_library(odibr_cli_options STATIC src/cli/options.cpp)
 target_include_directories(odibr_cli_options PUBLIC src/cli)
 target_compile_options(odibr_cli_options PRIVATE ${ODIBR_WARNINGS})
-target_link_libraries(odibr_cli_options PUBLIC odibr_lib)
+target_link_libraries(odibr_cli_options PUBLIC odibr_lib TBB::tbb)
 
 file(GLOB ODIBR_CLI_SOURCES CONFIGURE_DEPENDS src/cli/*.cpp)
 list(FILTER ODIBR_CLI_SOURCES EXCLUDE REGEX "/src/cli/options\\.cpp$")
@@ -76,6 +88,60 @@ target_link_libraries(odibr PRIVATE odibr_lib odibr_cli_options CLI11::CLI11
 # The binary lives at build/odibr whatever the generator.
 set_target_properties(odibr PROPERTIES RUNTIME_OUTPUT_DIRECTORY ${CMAKE_BINARY_DIR})
 
+# --- Installation and packaging ------------------------------------------------------------------
+# `cmake --install build --prefix P` installs the library, the public headers (include/odibr/
+# only; the headers in src/ stay private), the command line and a CMake package:
+# find_package(odibr) gives odibr::odibr. `cpack -G DEB` in the build folder makes a .deb.
+include(GNUInstallDirs)
+include(CMakePackageConfigHelpers)
+set(ODIBR_INSTALL_CMAKEDIR ${CMAKE_INSTALL_LIBDIR}/cmake/odibr)
+# The installed command line finds the library beside it, wherever the prefix is.
+file(RELATIVE_PATH ODIBR_BIN_TO_LIB ${CMAKE_INSTALL_FULL_BINDIR} ${CMAKE_INSTALL_FULL_LIBDIR})
+set_target_properties(odibr PROPERTIES INSTALL_RPATH "$ORIGIN/${ODIBR_BIN_TO_LIB}")
+install(TARGETS odibr_lib EXPORT odibrTargets
+  LIBRARY DESTINATION ${CMAKE_INSTALL_LIBDIR}
+  INCLUDES DESTINATION ${CMAKE_INSTALL_INCLUDEDIR})
+install(TARGETS odibr RUNTIME DESTINATION ${CMAKE_INSTALL_BINDIR})
+install(DIRECTORY include/odibr DESTINATION ${CMAKE_INSTALL_INCLUDEDIR}
+  FILES_MATCHING PATTERN "*.h")
+install(EXPORT odibrTargets NAMESPACE odibr:: DESTINATION ${ODIBR_INSTALL_CMAKEDIR})
+configure_package_config_file(cmake/odibrConfig.cmake.in
+  ${CMAKE_BINARY_DIR}/odibrConfig.cmake INSTALL_DESTINATION ${ODIBR_INSTALL_CMAKEDIR})
+# Before 1.0 a minor release may change the API.
+write_basic_package_version_file(${CMAKE_BINARY_DIR}/odibrConfigVersion.cmake
+  COMPATIBILITY SameMinorVersion)
+install(FILES ${CMAKE_BINARY_DIR}/odibrConfig.cmake ${CMAKE_BINARY_DIR}/odibrConfigVersion.cmake
+  DESTINATION ${ODIBR_INSTALL_CMAKEDIR})
+
+set(CPACK_PACKAGE_NAME odibr)
+set(CPACK_PACKAGE_VENDOR "odibr developers")
+set(CPACK_PACKAGE_DESCRIPTION_SUMMARY
+  "Offline depth-image-based renderer of light fields (command line, library, headers)")
+set(CPACK_DEBIAN_PACKAGE_MAINTAINER "odibr developers")
+set(CPACK_DEBIAN_PACKAGE_SECTION graphics)
+set(CPACK_DEBIAN_FILE_NAME DEB-DEFAULT)
+set(CPACK_DEBIAN_PACKAGE_SHLIBDEPS ON)
+# The headers include Eigen; the command line does not need it.
+set(CPACK_DEBIAN_PACKAGE_RECOMMENDS libeigen3-dev)
+include(CPack)
+
+if(ODIBR_BUILD_TESTS AND NOT ODIBR_SANITIZE)
+  # Installs this build into a scratch prefix, then builds and runs tests/package/consumer
+  # against it. Left out of sanitized builds: the consumer would need the sanitizer runtime.
+  enable_testing()
+  add_test(NAME Package.ConsumerBuildsAgainstInstalledTree
+    COMMAND ${CMAKE_COMMAND}
+      -DBUILD_DIR=${CMAKE_BINARY_DIR}
+      -DCONFIG=$<CONFIG>
+      -DWORK_DIR=${CMAKE_BINARY_DIR}/package-test
+      -DSOURCE_DIR=${PROJECT_SOURCE_DIR}
+      -DGENERATOR=${CMAKE_GENERATOR}
+      -DCXX_COMPILER=${CMAKE_CXX_COMPILER}
+      -P ${PROJECT_SOURCE_DIR}/tests/package/consumer_test.cmake)
+  set_tests_properties(Package.ConsumerBuildsAgainstInstalledTree PROPERTIES
+    TIMEOUT 300 LABELS package)
+endif()
+
 if(ODIBR_BUILD_TESTS)
   enable_testing()
   find_package(GTest REQUIRED)
@@ -87,7 +153,7 @@ if(ODIBR_BUILD_TESTS)
   target_compile_options(odibr_tests PRIVATE ${ODIBR_WARNINGS})
   target_include_directories(odibr_tests PRIVATE src tests)
   target_link_libraries(odibr_tests PRIVATE odibr_lib odibr_cli_options GTest::gtest GTest::gtest_main
-                                            nlohmann_json::nlohmann_json PkgConfig::OIIO)
+                                            nlohmann_json::nlohmann_json PkgConfig::OIIO TBB::tbb)
   target_compile_definitions(odibr_tests PRIVATE
     ODIBR_SOURCE_DIR="${CMAKE_SOURCE_DIR}"
     ODIBR_BINARY="$<TARGET_FILE:odibr>")
@@ -112,7 +178,7 @@ if(ODIBR_BUILD_BENCH)
     target_compile_options(odibr_bench_support PRIVATE ${ODIBR_WARNINGS})
     target_compile_definitions(odibr_bench_support PRIVATE ODIBR_SOURCE_DIR="${CMAKE_SOURCE_DIR}")
     target_link_libraries(odibr_bench_support PUBLIC odibr_lib odibr_cli_options
-                                                nlohmann_json::nlohmann_json)
+                                                nlohmann_json::nlohmann_json TBB::tbb)
     target_include_directories(odibr_bench_support PUBLIC src)
 
     add_executable(odibr_bench ${ODIBR_BENCH_SOURCES})

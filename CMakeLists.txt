@@ -121,6 +121,8 @@ set(CPACK_DEBIAN_PACKAGE_MAINTAINER "odibr developers")
 set(CPACK_DEBIAN_PACKAGE_SECTION graphics)
 set(CPACK_DEBIAN_FILE_NAME DEB-DEFAULT)
 set(CPACK_DEBIAN_PACKAGE_SHLIBDEPS ON)
+# A shlibs file, so that packages built against libodibr depend on this one.
+set(CPACK_DEBIAN_PACKAGE_GENERATE_SHLIBS ON)
 # The headers include Eigen; the command line does not need it.
 set(CPACK_DEBIAN_PACKAGE_RECOMMENDS libeigen3-dev)
 include(CPack)

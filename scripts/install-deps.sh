@@ -3,6 +3,7 @@
 # what is missing, and uses sudo only when not already root.
 #   install-deps.sh        what `make test` and `make test-asan` need (gcc's sanitizers)
 #   install-deps.sh fuzz   also clang and its libFuzzer runtime, for `make fuzz`
+#   install-deps.sh deb    also what `cpack -G DEB` runs (dpkg-shlibdeps, file)
 set -euo pipefail
 
 packages=(
@@ -12,9 +13,10 @@ packages=(
   libgtest-dev libgmock-dev libbenchmark-dev
   libopenmpi-dev openmpi-bin
 )
-if [ "${1:-}" = fuzz ]; then
-  packages+=(clang libclang-rt-dev)
-fi
+case "${1:-}" in
+  fuzz) packages+=(clang libclang-rt-dev) ;;
+  deb) packages+=(dpkg-dev file) ;;
+esac
 
 missing=()
 for p in "${packages[@]}"; do

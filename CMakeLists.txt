@@ -155,7 +155,7 @@ if(ODIBR_BUILD_TESTS)
   target_compile_options(odibr_tests PRIVATE ${ODIBR_WARNINGS})
   target_include_directories(odibr_tests PRIVATE src tests)
   target_link_libraries(odibr_tests PRIVATE odibr_lib odibr_cli_options GTest::gtest GTest::gtest_main
-                                            nlohmann_json::nlohmann_json PkgConfig::OIIO TBB::tbb)
+                                            nlohmann_json::nlohmann_json PkgConfig::OIIO)
   target_compile_definitions(odibr_tests PRIVATE
     ODIBR_SOURCE_DIR="${CMAKE_SOURCE_DIR}"
     ODIBR_BINARY="$<TARGET_FILE:odibr>")
@@ -180,7 +180,7 @@ if(ODIBR_BUILD_BENCH)
     target_compile_options(odibr_bench_support PRIVATE ${ODIBR_WARNINGS})
     target_compile_definitions(odibr_bench_support PRIVATE ODIBR_SOURCE_DIR="${CMAKE_SOURCE_DIR}")
     target_link_libraries(odibr_bench_support PUBLIC odibr_lib odibr_cli_options
-                                                nlohmann_json::nlohmann_json TBB::tbb)
+                                                nlohmann_json::nlohmann_json)
     target_include_directories(odibr_bench_support PUBLIC src)
 
     add_executable(odibr_bench ${ODIBR_BENCH_SOURCES})

@@ -1,11 +1,16 @@
-// Camera conventions, each proven against an independent statement of it.
+// Camera conventions, each proven against an independent statement of it, and the cameras'
+// hard cases: gimbal lock, views straight up and down, anisotropic and off-centre intrinsics,
+// and the equirectangular seam and poles, in projection and rendered by both renderers.
 
 #include <gtest/gtest.h>
 
+#include <algorithm>
+#include <cmath>
 #include <fstream>
 #include <nlohmann/json.hpp>
 #include <random>
 
+#include "hard_case_support.h"
 #include "odibr/camera.h"
 #include "odibr/camera_convert.h"
 #include "odibr/camera_json.h"
@@ -13,6 +18,8 @@
 
 namespace odibr {
 namespace {
+
+using namespace test;
 
 Camera perspective(int w, int h, double fx, double fy, double cx, double cy) {
     Camera c;
@@ -190,6 +197,180 @@ TEST(CameraProjection, EquirectangularProjectUnprojectIdentityAndAxes) {
     const auto seam = e.projectCamera({0, 0, -1});
     EXPECT_GE(seam->x(), 0.0);
     EXPECT_LT(seam->x(), 64.0);
+}
+
+double maxDifference(const Mat3d& a, const Mat3d& b) {
+    return (a - b).cwiseAbs().maxCoeff();
+}
+
+// Pitch ±90° (and within 1e-9° of it), roll and yaw ±180°: angles → matrix → angles → matrix
+// and the JSON round trip reproduce the rotation within 1e-12 per entry; the angles are finite
+// and in range.
+TEST(HardCases, GimbalLockRotationsRoundTrip) {
+    std::vector<YawPitchRoll> angles;
+    for (const double pitch :
+         {90.0, -90.0, 90 - 1e-9, -90 + 1e-9, 90 - 1e-7, -90 + 1e-6, 89.9999, -89.999}) {
+        for (const double yaw : {-180.0, -90.0, 0.0, 37.0, 180.0}) {
+            for (const double roll : {-180.0, 0.0, 45.0, 180.0})
+                angles.push_back({yaw, pitch, roll});
+        }
+    }
+    for (const double pitch : {0.0, 20.0, -45.0}) angles.push_back({180, pitch, 180});
+    CameraList list;
+    for (const YawPitchRoll& a : angles) {
+        const Mat3d R = worldFromCameraFromMpeg(a);
+        const YawPitchRoll b = mpegFromWorldFromCamera(R);
+        ASSERT_TRUE(std::isfinite(b.yaw_deg) && std::isfinite(b.pitch_deg) &&
+                    std::isfinite(b.roll_deg));
+        EXPECT_LE(std::abs(b.pitch_deg), 90.0);
+        EXPECT_LE(std::abs(b.yaw_deg), 180.0);
+        EXPECT_LE(std::abs(b.roll_deg), 180.0);
+        EXPECT_LE(maxDifference(worldFromCameraFromMpeg(b), R), 1e-12)
+            << a.yaw_deg << " " << a.pitch_deg << " " << a.roll_deg << " → " << b.yaw_deg << " "
+            << b.pitch_deg << " " << b.roll_deg;
+        CameraEntry entry;
+        entry.camera =
+            makeCamera(cameraSettings(8, 8), "c" + std::to_string(list.cameras.size()), {}, R);
+        list.cameras.push_back(entry);
+    }
+    const CameraList back = parseCameraList(cameraListText(list), "lock.json");
+    ASSERT_EQ(back.cameras.size(), list.cameras.size());
+    for (std::size_t i = 0; i < list.cameras.size(); ++i) {
+        EXPECT_LE(maxDifference(back.cameras[i].camera.R_wc, list.cameras[i].camera.R_wc), 1e-12)
+            << i;
+    }
+}
+
+// Inputs and views looking straight down (pitch 90°) and straight up (pitch −90°, roll 180°)
+// at a floor and a ceiling render within the usual tolerances.
+TEST_P(BothRenderers, StraightUpAndDownViews) {
+    const std::string method = GetParam();
+    SynthScene scene;
+    scene.objects.push_back({"floor",
+                             Quad{{-20, -20, -1}, {40, 0, 0}, {0, 40, 0}},
+                             {noiseTexture({0.7, 0.6, 0.4}, {0.2, 0.3, 0.5}, 0.3), 0}});
+    scene.objects.push_back({"ceiling",
+                             Quad{{-20, -20, 1.2}, {40, 0, 0}, {0, 40, 0}},
+                             {noiseTexture({0.3, 0.6, 0.7}, {0.9, 0.8, 0.7}, 0.3), 0}});
+    std::vector<Camera> rig;
+    for (int k = 0; k < 9; ++k) {
+        const Vec3d at(0.1 * (k % 3 - 1), 0.1 * (k / 3 - 1), 0);
+        for (const YawPitchRoll& a : {YawPitchRoll{40.0 * k, 90, 0}, {-30.0 * k, -90, 180}}) {
+            rig.push_back(makeCamera(cameraSettings(40, 40), "v" + std::to_string(rig.size()), at,
+                                     worldFromCameraFromMpeg(a)));
+        }
+    }
+    const LightField lf = synthLightField(scene, rig);
+    for (const YawPitchRoll& a :
+         {YawPitchRoll{0, 90, 0}, {135, 90, 180}, {0, -90, 0}, {-60, -90, 180}}) {
+        const Camera view = perspectiveView(cameraSettings(40, 40, 80), {0.02, -0.03, 0.01}, a);
+        const Film film = renderAuto(method, lf, view);
+        ASSERT_TRUE(filmIsSane(film, rayWeightBound(method, lf)));
+        expectMatchesTruth(method, film, truthOf(scene, view),
+                           "pitch " + std::to_string(a.pitch_deg), toleranceOf(method));
+    }
+}
+
+// fx ≠ fy and principal points off the image centre, on inputs and view: projection round trip
+// within 1e-9 px, the JSON round trip exact, the render within the usual tolerances.
+TEST_P(BothRenderers, AnisotropicFocalAndOffCentrePrincipalPoint) {
+    const std::string method = GetParam();
+    const SynthScene scene = planeAndPanel();
+    std::vector<Camera> rig = frontRig(cameraSettings(40, 32));
+    for (Camera& c : rig) c.fx = 16, c.fy = 22, c.cx = 14.3, c.cy = 19.6;
+    Camera view = perspectiveView(cameraSettings(44, 36), {0.02, 0.03, -0.01}, {4, -3, 0});
+    view.fx = 40, view.fy = 50, view.cx = 25.1, view.cy = 13.7;
+    for (const Camera& c : {rig[0], view}) {
+        for (int y = 0; y < c.height; y += 3) {
+            for (int x = 0; x < c.width; x += 3) {
+                const Vec2d px(x + 0.5, y + 0.5);
+                const auto back = c.project(c.unproject(px, 1.7));
+                ASSERT_TRUE(back.has_value());
+                EXPECT_LE((back->pixel - px).norm(), 1e-9);
+            }
+        }
+        CameraList list;
+        CameraEntry entry;
+        entry.camera = c;
+        list.cameras.push_back(entry);
+        const Camera read = parseCameraList(cameraListText(list), "k.json").cameras[0].camera;
+        EXPECT_EQ(read.fx, c.fx);
+        EXPECT_EQ(read.fy, c.fy);
+        EXPECT_EQ(read.cx, c.cx);
+        EXPECT_EQ(read.cy, c.cy);
+    }
+    const LightField lf = synthLightField(scene, rig);
+    const Film film = renderAuto(method, lf, view);
+    ASSERT_TRUE(filmIsSane(film, rayWeightBound(method, lf)));
+    expectMatchesTruth(method, film, truthOf(scene, view), "anisotropic", toleranceOf(method));
+}
+
+// A full-sphere camera sees every direction, the poles and the ±180° seam included, in exactly
+// one column (u in [0, W)) and a row inside the image; pixels on the seam columns and pole rows
+// round-trip within 1e-9 px.
+TEST(HardCases, EquirectangularSeesEveryDirectionOnce) {
+    const Camera cam = fullSphere(64, 32, Vec3d::Zero(), 30);
+    std::vector<Vec3d> directions{Vec3d::UnitX(), -Vec3d::UnitX(), Vec3d::UnitY(), -Vec3d::UnitY(),
+                                  Vec3d::UnitZ(), -Vec3d::UnitZ(), -cam.axis()};
+    std::mt19937 rng(9);
+    std::normal_distribution<double> n(0, 1);
+    for (int i = 0; i < 2000; ++i) directions.emplace_back(n(rng), n(rng), n(rng));
+    for (const Vec3d& d : directions) {
+        EXPECT_TRUE(cam.seesDirection(d.normalized())) << d.transpose();
+        const auto px = cam.projectCamera(cam.R_wc.transpose() * d);
+        ASSERT_TRUE(px.has_value());
+        EXPECT_GE(px->x(), 0.0);
+        EXPECT_LT(px->x(), 64.0);
+    }
+    for (int y : {0, 1, 30, 31}) {
+        for (int x : {0, 1, 31, 32, 62, 63}) {
+            const Vec2d px(x + 0.5, y + 0.5);
+            const auto back = cam.project(cam.unproject(px, 3.0));
+            ASSERT_TRUE(back.has_value()) << x << "," << y;
+            EXPECT_LE((back->pixel - px).norm(), 1e-9) << x << "," << y;
+        }
+    }
+}
+
+// An equirectangular view of a closed box room from equirectangular inputs: the interior pixels
+// of the seam columns and the pole rows are covered and correct like the rest of the image
+// (depth within 1e-3 (ray) or 2e-2 (warp) relative on 95 % of them).
+TEST_P(BothRenderers, EquirectangularSeamAndPoles) {
+    const std::string method = GetParam();
+    SynthScene scene;
+    scene.objects.push_back({"room",
+                             Box{Vec3d(-3.5, -3, -1.5), Vec3d(4.5, 3.5, 2)},
+                             {noiseTexture({0.7, 0.6, 0.4}, {0.2, 0.3, 0.5}, 0.4), 0}});
+    std::vector<Camera> rig;
+    for (int k = 0; k < 6; ++k) {
+        Vec3d at = Vec3d::Zero();
+        at[k / 2] = k % 2 ? -0.1 : 0.1;
+        rig.push_back(fullSphere(64, 32, at, 0, "v" + std::to_string(k)));
+    }
+    const LightField lf = synthLightField(scene, rig);
+    const double tolerance = method == "ray" ? 1e-3 : 2e-2;
+    for (const double yaw : {0.0, 180.0}) {
+        const Camera view = fullSphere(64, 32, {0.02, -0.015, 0.01}, yaw);
+        const Film film = renderAuto(method, lf, view);
+        ASSERT_TRUE(filmIsSane(film, rayWeightBound(method, lf)));
+        const Truth truth = truthOf(scene, view);
+        std::size_t border = 0, border_ok = 0;
+        for (int y = 0; y < view.height; ++y) {
+            for (int x = 0; x < view.width; ++x) {
+                if (x != 0 && x != view.width - 1 && y != 0 && y != view.height - 1) continue;
+                const std::size_t p = std::size_t(y) * view.width + x;
+                if (!interior(truth.depth, p)) continue;
+                ++border;
+                border_ok +=
+                    !film.holes[p] && std::abs(film.depth.pixels[p] - truth.depth.pixels[p]) <=
+                                          tolerance * truth.depth.pixels[p];
+            }
+        }
+        EXPECT_GE(border, std::size_t(100)) << method << " yaw " << yaw;
+        EXPECT_GE(double(border_ok), 0.95 * double(border)) << method << " yaw " << yaw;
+        const Tolerance tol{tolerance, 0.95, 0.02, method == "ray" ? 30.0 : 26.0};
+        expectMatchesTruth(method, film, truth, "equirectangular", tol);
+    }
 }
 
 }  // namespace

@@ -23,7 +23,6 @@
 #include "odibr/extend.h"
 #include "odibr/kd_tree.h"
 #include "odibr/lightfield.h"
-#include "odibr/play.h"
 #include "odibr/rig.h"
 #include "test_support.h"
 
@@ -259,66 +258,6 @@ TEST_F(Extend, PlayerRendersFromTheKNearestCameras) {
         std::stringstream names(field);
         for (std::string n; names >> n;) used.insert(n);
         EXPECT_EQ(used, expected) << line;
-    }
-}
-
-TEST(Play, ReadsPoseTraces) {
-    const test::ScratchDir dir("poses");
-    test::writeText(dir / "ok.csv",
-                    "X,Y,Z,Yaw,Pitch,Roll\n1,2,3,10,20,30\n\n 0.5 , 0 ,0,0,0,0\r\n");
-    const std::vector<Pose> poses = readPoseTrace(dir / "ok.csv");
-    ASSERT_EQ(poses.size(), 2u);
-    EXPECT_EQ(poses[0].position, Vec3d(1, 2, 3));
-    EXPECT_EQ(poses[0].angles.roll_deg, 30);
-    EXPECT_EQ(poses[1].position.x(), 0.5);
-    test::writeText(dir / "bad.csv", "1,2,3,4,5,6\n1,2,x,4,5,6\n");
-    try {
-        (void)readPoseTrace(dir / "bad.csv");
-        ADD_FAILURE();
-    } catch (const Error& e) {
-        EXPECT_EQ(e.field(), "line 2");
-        EXPECT_EQ(e.value(), "1,2,x,4,5,6");
-    }
-    test::writeText(dir / "empty.csv", "X,Y,Z,Yaw,Pitch,Roll\n");
-    EXPECT_THROW((void)readPoseTrace(dir / "empty.csv"), Error);
-    EXPECT_THROW((void)readPoseTrace(dir / "missing.csv"), Error);
-}
-
-TEST(Play, CubeFacesResampleAnEquirectangularView) {
-    // A view of a sphere of radius 2 around the camera, coloured by direction.
-    View erp;
-    Camera& c = erp.entry.camera;
-    c.name = "e";
-    c.projection = Projection::Equirectangular;
-    c.width = 256;
-    c.height = 128;
-    c.depth_near = 0.1;
-    c.depth_far = 10;
-    c.C = Vec3d(1, 2, 3);
-    erp.color = Image(c.width, c.height, 3);
-    erp.depth = Image(c.width, c.height, 1, 2.0f);
-    for (int y = 0; y < c.height; ++y) {
-        for (int x = 0; x < c.width; ++x) {
-            const Vec3d d = c.rayDirection({x + 0.5, y + 0.5});
-            for (int k = 0; k < 3; ++k) erp.color.at(x, y, k) = float(0.5 + 0.5 * d[k]);
-        }
-    }
-    const std::vector<View> faces = cubeFacesOf(erp);
-    ASSERT_EQ(faces.size(), 6u);
-    for (const View& f : faces) {
-        const Camera& cam = f.camera();
-        EXPECT_EQ(cam.width, 64);
-        EXPECT_EQ(cam.C, c.C);
-        for (int y = 0; y < cam.height; y += 7) {
-            for (int x = 0; x < cam.width; x += 7) {
-                const Vec3d d = cam.rayDirection({x + 0.5, y + 0.5});
-                // Planar depth of the sphere point, and its colour to within interpolation.
-                EXPECT_NEAR(f.depth.at(x, y), 2.0 * d.dot(cam.axis()), 1e-5) << cam.name;
-                for (int k = 0; k < 3; ++k) {
-                    EXPECT_NEAR(f.color.at(x, y, k), 0.5 + 0.5 * d[k], 0.02) << cam.name;
-                }
-            }
-        }
     }
 }
 

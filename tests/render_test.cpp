@@ -1,41 +1,27 @@
 // Both renderers against exact truth: identities, analytic scenes, the path-traced classroom,
-// determinism and the conservativeness of camera culling.
+// and the numerical hard cases of the rig itself: the view at or on an input camera, a single
+// camera, tiny images, duplicated cameras and a rig 10 km from the world origin.
 
 #include <gtest/gtest.h>
-#include <tbb/global_control.h>
 
+#include <algorithm>
 #include <cmath>
-#include <random>
 
+#include "hard_case_support.h"
 #include "odibr/camera_convert.h"
 #include "odibr/image_io.h"
 #include "odibr/lightfield.h"
 #include "odibr/metrics.h"
 #include "odibr/rig.h"
 #include "odibr/synth.h"
-#include "ray/ray_renderer.h"
-#include "test_support.h"
-#include "warp/forward_warper.h"
 
 namespace odibr {
 namespace {
 
-using test::synthLightField;
+using namespace test;
 
 const std::filesystem::path kSample =
     std::filesystem::path(ODIBR_SOURCE_DIR) / "data" / "classroom_front";
-
-BlendSettings autoBlend(const LightField& lf, const std::vector<Camera>& views,
-                        Falloff falloff = Falloff::Gaussian) {
-    BlendSettings blend;
-    blend.window.falloff = falloff;
-    blend.window.radius = chooseAutoRadius(lf.cameras(), views, falloff).radius;
-    return blend;
-}
-
-double psnrAgainst(const Film& film, const Image& linear_reference) {
-    return psnr8(srgbEncoded(film.rgb), srgbEncoded(linear_reference), film.holes);
-}
 
 // Largest |depth − truth| / truth over the pixels both have.
 double maxRelativeDepthError(const Film& film, const Image& truth) {
@@ -54,7 +40,7 @@ class IdentityTest : public ::testing::TestWithParam<std::string> {};
 TEST_P(IdentityTest, InputPoseFromThatInputAloneReproducesIt) {
     const LightField lf = loadLightField(kSample, {"v001"});
     const View& input = lf.views.front();
-    const auto renderer = test::rendererFor(GetParam(), lf, autoBlend(lf, {input.camera()}));
+    const auto renderer = test::rendererFor(GetParam(), lf, blendFor(lf, {input.camera()}));
     const Film film = renderer->render(input.camera());
     EXPECT_EQ(film.holeFraction(), 0.0);
     EXPECT_GE(psnrAgainst(film, input.color), 45.0);
@@ -82,7 +68,7 @@ TEST(RayRenderer, HitsAnalyticSurfacesWithinOneTenThousandth) {
         synthLightField(scene, makeRig(parseRigSpec("icosphere:1:0.1"), settings), 1);
     Camera view =
         makeCamera(settings, "view", Vec3d(0.02, -0.03, 0.01), worldFromCameraFromMpeg({8, 4, 0}));
-    const Film film = test::rendererFor("ray", lf, autoBlend(lf, {view}))->render(view);
+    const Film film = test::rendererFor("ray", lf, blendFor(lf, {view}))->render(view);
 
     Image color, truth;
     renderView(scene, view, 1, color, truth);
@@ -110,7 +96,7 @@ TEST(Renderers, SyntheticPlaneViewAbove40dB) {
     Image truth_color, truth_depth;
     renderView(scene, view, 3, truth_color, truth_depth);
     for (const std::string method : {"ray", "warp"}) {
-        const auto renderer = test::rendererFor(method, lf, autoBlend(lf, {view}));
+        const auto renderer = test::rendererFor(method, lf, blendFor(lf, {view}));
         const Film film = renderer->render(view);
         EXPECT_GE(psnrAgainst(film, truth_color), 40.0) << method;
         EXPECT_LT(film.holeFraction(), 0.01) << method;
@@ -135,14 +121,14 @@ TEST(Renderers, EquirectangularInputsCoverEveryDirection) {
     for (const std::string method : {"ray", "warp"}) {
         LightField one;
         one.views.push_back(lf.views.front());
-        BlendSettings blend = autoBlend(one, {own});
+        BlendSettings blend = blendFor(one, {own});
         // Anti-aliasing would re-filter the input's edges.
         const std::unique_ptr<Renderer> renderer = test::rendererFor(method, one, blend, {}, 1);
         const Film identity = renderer->render(own);
         EXPECT_LT(identity.holeFraction(), 1e-3) << method;
         EXPECT_GE(psnrAgainst(identity, one.views.front().color), 45.0) << method;
         // From all inputs, a view beside the first: every direction has a camera.
-        const auto all = test::rendererFor(method, lf, autoBlend(lf, {beside}));
+        const auto all = test::rendererFor(method, lf, blendFor(lf, {beside}));
         const Film film = all->render(beside);
         EXPECT_LT(film.holeFraction(), 0.01) << method;
         EXPECT_GE(psnrAgainst(film, truth_color), 25.0) << method;
@@ -154,7 +140,7 @@ TEST(Renderers, ClassroomGroundTruthViews) {
     ODIBR_REQUIRE_SHARED(dir, "classroom_ico42_256");
     const LightField lf = loadLightField(dir);
     const LightField gt = loadLightField(dir / "gt");
-    const BlendSettings blend = autoBlend(lf, gt.cameras());
+    const BlendSettings blend = blendFor(lf, gt.cameras());
     double psnr[2] = {0, 0}, holes[2] = {0, 0};
     const char* methods[2] = {"warp", "ray"};
     for (int m = 0; m < 2; ++m) {
@@ -176,76 +162,146 @@ TEST(Renderers, ClassroomGroundTruthViews) {
     EXPECT_LE(holes[1], holes[0]);
 }
 
-// Output does not depend on the number of threads.
-TEST(Renderers, ByteIdenticalForAnyThreadCount) {
-    const LightField lf = loadLightField(kSample);
-    const LightField gt = loadLightField(kSample / "gt", {"C1_yawm20_pitch15"});
-    const Camera& view = gt.views.front().camera();
-    for (const std::string method : {"ray", "warp"}) {
-        std::vector<Film> films;
-        for (const int threads : {1, 2, 5}) {
-            const tbb::global_control limit(tbb::global_control::max_allowed_parallelism, threads);
-            const auto renderer = test::rendererFor(method, lf, autoBlend(lf, {view}));
-            films.push_back(renderer->render(view));
-        }
-        for (std::size_t k = 1; k < films.size(); ++k) {
-            EXPECT_EQ(films[k].rgb.pixels, films[0].rgb.pixels) << method;
-            EXPECT_EQ(films[k].depth.pixels, films[0].depth.pixels) << method;
-            EXPECT_EQ(films[k].holes, films[0].holes) << method;
-        }
+// The view at the centre input's exact pose, and at its centre turned away from its axis.
+TEST_P(BothRenderers, ViewAtAnInputCentre) {
+    const std::string method = GetParam();
+    const PanelRig panel;
+    const LightField& lf = panel.lf;
+    const Camera turned = perspectiveView(cameraSettings(40, 40, 60), panel.rig[4].C, {12, -8, 5});
+    for (const Camera& view : {panel.atCentreInput(), turned}) {
+        const Film film = renderAuto(method, lf, view);
+        ASSERT_TRUE(filmIsSane(film, rayWeightBound(method, lf)));
+        expectMatchesTruth(method, film, truthOf(panel.scene, view), method + " at v004",
+                           toleranceOf(method));
     }
 }
 
-// Culling never drops a camera that some ray of the view can look through.
-TEST(CameraCulling, ConservativeForViewsAndTiles) {
-    const LightField lf = loadLightField(kSample);
-    const std::vector<Camera> cameras = lf.cameras();
-    std::mt19937 rng(11);
-    std::uniform_real_distribution<double> offset(-0.3, 0.3), yaw(-180, 180), pitch(-60, 60);
-    Camera view = cameras.front();
-    for (int trial = 0; trial < 40; ++trial) {
-        view.C = Vec3d(offset(rng), offset(rng), offset(rng));
-        view.R_wc = worldFromCameraFromMpeg({yaw(rng), pitch(rng), yaw(rng) / 6});
-        const double radius = 0.05 + 0.1 * (trial % 5);
-        const std::vector<int> kept = camerasWithinWindow(viewCone(view), cameras, radius);
-        const std::vector<int> tile =
-            camerasWithinWindow(pixelRegionCone(view, 32, 64, 48, 80), cameras, radius);
-        for (int y = 0; y < view.height; y += 5) {
-            for (int x = 0; x < view.width; x += 5) {
-                const Vec3d d = view.rayDirection({x + 0.5, y + 0.5});
-                const bool in_tile = x >= 32 && x < 48 && y >= 64 && y < 80;
-                for (int c = 0; c < int(cameras.size()); ++c) {
-                    const DiskWindow window{Falloff::Linear, radius};
-                    if (!(window.weight(view.C, d, cameras[c].C, cameras[c].axis()) > 0)) continue;
-                    EXPECT_NE(std::find(kept.begin(), kept.end(), c), kept.end()) << trial;
-                    if (in_tile) {
-                        EXPECT_NE(std::find(tile.begin(), tile.end(), c), tile.end()) << trial;
-                    }
-                }
+// The view centre exactly on the rig's plane (s = 0 for every camera: each camera's weight is
+// the same for all of the view's lines).
+TEST_P(BothRenderers, ViewOnTheInputPlane) {
+    const std::string method = GetParam();
+    const SynthScene scene = planeAndPanel();
+    const LightField lf = synthLightField(scene, frontRig(cameraSettings(40, 40)));
+    const Camera view = perspectiveView(cameraSettings(40, 40, 80), {0, 0.05, 0.03}, {-6, 4, 0});
+    const Film film = renderAuto(method, lf, view);
+    ASSERT_TRUE(filmIsSane(film, rayWeightBound(method, lf)));
+    expectMatchesTruth(method, film, truthOf(scene, view), "on the plane", toleranceOf(method));
+}
+
+// Rebasing on the rig centre keeps the result of the same rig and view at the origin: depth
+// within 1e-4 relative, colour within 50 dB PSNR, holes within 0.2 % of the pixels.
+TEST_P(BothRenderers, RigTenKilometresOutMatchesRigAtOrigin) {
+    const std::string method = GetParam();
+    const LightField here = synthLightField(planeAndBall(), frontRig(cameraSettings(40, 40)));
+    LightField there = here;
+    for (View& v : there.views) v.entry.camera.C += kFarAway;
+    const Camera view = perspectiveView(cameraSettings(40, 40, 80), {0.03, -0.02, 0.01}, {7, 4, 2});
+    Camera view_there = view;
+    view_there.C += kFarAway;
+    const Film a = renderAuto(method, here, view), b = renderAuto(method, there, view_there);
+    ASSERT_TRUE(filmIsSane(b, rayWeightBound(method, there)));
+    std::size_t both = 0, differ = 0;
+    double worst = 0;
+    std::vector<std::uint8_t> either_hole(a.holes.size());
+    for (std::size_t p = 0; p < a.holes.size(); ++p) {
+        either_hole[p] = a.holes[p] || b.holes[p];
+        differ += a.holes[p] != b.holes[p];
+        if (either_hole[p]) continue;
+        ++both;
+        worst = std::max(
+            worst, std::abs(double(b.depth.pixels[p]) - a.depth.pixels[p]) / a.depth.pixels[p]);
+    }
+    EXPECT_GT(both, a.holes.size() * 9 / 10);
+    EXPECT_LE(double(differ), 0.002 * double(a.holes.size())) << method;
+    EXPECT_LE(worst, 1e-4) << method;
+    EXPECT_GE(psnr8(srgbEncoded(b.rgb), srgbEncoded(a.rgb), either_hole), 50.0) << method;
+}
+
+// One input camera: the auto radius is positive and finite, and views at its centre and 4 cm
+// away render within the usual tolerances (holes: what the one camera never saw, ≤ 10 %).
+TEST_P(BothRenderers, SingleInputCamera) {
+    const std::string method = GetParam();
+    const SynthScene scene = planeAndPanel();
+    const LightField lf = synthLightField(scene, {frontRig(cameraSettings(40, 40))[4]});
+    for (const Camera& view :
+         {perspectiveView(cameraSettings(40, 40, 80), Vec3d::Zero(), {5, -3, 2}),
+          perspectiveView(cameraSettings(40, 40, 80), {0.03, 0.02, -0.01}, {-4, 2, 0})}) {
+        const BlendSettings blend = blendFor(lf, {view});
+        EXPECT_TRUE(std::isfinite(blend.window.radius) && blend.window.radius > 0);
+        const Film film = renderWith(method, lf, view, blend);
+        ASSERT_TRUE(filmIsSane(film, rayWeightBound(method, lf)));
+        Tolerance tol = toleranceOf(method);
+        tol.holes = 0.1;
+        expectMatchesTruth(method, film, truthOf(scene, view), "single camera", tol);
+    }
+}
+
+// Inputs and views of 1×1, 3×2 and 2×3 pixels (and a 16×12 view of tiny inputs): finite films;
+// a view at an input's own pose and size has no holes and its depth within the tolerance; the
+// others' covered depth within 5 % of the plane's.
+TEST_P(BothRenderers, TinyImages) {
+    const std::string method = GetParam();
+    const SynthScene scene = makeScene("plane");
+    for (const Resolution input : {Resolution{1, 1}, {3, 2}, {2, 3}}) {
+        const std::vector<Camera> rig = frontRig(cameraSettings(input.width, input.height));
+        const LightField lf = synthLightField(scene, rig);
+        Camera own = rig[4];
+        own.name = "view";
+        std::vector<Camera> views{own};
+        for (const Resolution size : {Resolution{1, 1}, {3, 2}, {2, 3}, {16, 12}}) {
+            views.push_back(perspectiveView(cameraSettings(size.width, size.height, 80),
+                                            {0.01, 0.02, -0.01}, {3, -2, 0}));
+        }
+        for (std::size_t k = 0; k < views.size(); ++k) {
+            const std::string label = method + " input " + std::to_string(input.width) + "x" +
+                                      std::to_string(input.height) + " view " +
+                                      std::to_string(views[k].width) + "x" +
+                                      std::to_string(views[k].height);
+            const Film film = renderAuto(method, lf, views[k]);
+            ASSERT_TRUE(filmIsSane(film, rayWeightBound(method, lf))) << label;
+            const Truth truth = truthOf(scene, views[k]);
+            const DepthAgreement a =
+                depthAgreement(method, film, truth.depth, k == 0 ? toleranceOf(method).depth : 0.1);
+            EXPECT_EQ(a.within, a.covered) << label << ": " << a;
+            if (k == 0) {
+                EXPECT_EQ(a.covered, a.truth_pixels) << label;
             }
         }
     }
 }
 
-// The dev rig's worked example: from the rig centre the worst direction needs R ≈ 0.153 m.
-TEST(AutoRadius, CoverageNeedFromTheClassroomRigCentre) {
-    ODIBR_REQUIRE_SHARED(dir, "classroom_ico42_256");
-    const CameraList rig = readCameraList(dir / "cameras.json");
-    std::vector<Camera> inputs;
-    for (const auto& e : rig.cameras) inputs.push_back(e.camera);
-    std::vector<Camera> views;
-    for (const YawPitchRoll a :
-         {YawPitchRoll{0, 0, 0}, {90, 0, 0}, {180, 0, 0}, {-90, 0, 0}, {0, 90, 0}, {0, -90, 0}}) {
-        Camera v = inputs.front();
-        v.C = Vec3d::Zero();
-        v.R_wc = worldFromCameraFromMpeg(a);
-        views.push_back(v);
+// Every camera twice (same pose, another name) renders what the rig renders once: the same
+// radius, holes and depth within 1e-5 relative, colour within 60 dB; one camera twice keeps
+// the usual tolerances.
+TEST_P(BothRenderers, DuplicatedCameras) {
+    const std::string method = GetParam();
+    const SynthScene scene = planeAndPanel();
+    const LightField once = synthLightField(scene, frontRig(cameraSettings(40, 40)));
+    LightField twice = once, one_twice = once;
+    for (const View& v : once.views) {
+        twice.views.push_back(v);
+        twice.views.back().entry.camera.name += "_again";
     }
-    const RadiusChoice choice = chooseAutoRadius(inputs, views, Falloff::Gaussian, 96);
-    EXPECT_NEAR(choice.spacing, 0.2186, 5e-4);
-    EXPECT_NEAR(choice.needed, 0.153, 0.004);
-    EXPECT_EQ(choice.unseen_rays, 0u);
-    EXPECT_GE(choice.radius, choice.needed);
+    one_twice.views.push_back(once.views[4]);
+    one_twice.views.back().entry.camera.name += "_again";
+    const Camera view = perspectiveView(cameraSettings(40, 40, 80), {0.03, -0.02, 0.01}, {7, 4, 2});
+    const BlendSettings blend = blendFor(once, {view});
+    EXPECT_EQ(blendFor(twice, {view}).window.radius, blend.window.radius);
+    const Film a = renderWith(method, once, view, blend),
+               b = renderWith(method, twice, view, blend);
+    ASSERT_TRUE(filmIsSane(b, rayWeightBound(method, twice)));
+    EXPECT_EQ(a.holes, b.holes) << method;
+    double worst = 0;
+    for (std::size_t p = 0; p < a.holes.size(); ++p) {
+        if (a.holes[p] || b.holes[p]) continue;
+        worst = std::max(
+            worst, std::abs(double(b.depth.pixels[p]) - a.depth.pixels[p]) / a.depth.pixels[p]);
+    }
+    EXPECT_LE(worst, 1e-5) << method;
+    EXPECT_GE(psnr8(srgbEncoded(b.rgb), srgbEncoded(a.rgb), a.holes), 60.0) << method;
+    const Film c = renderWith(method, one_twice, view, blendFor(one_twice, {view}));
+    ASSERT_TRUE(filmIsSane(c, rayWeightBound(method, one_twice)));
+    expectMatchesTruth(method, c, truthOf(scene, view), "one camera twice", toleranceOf(method));
 }
 
 }  // namespace

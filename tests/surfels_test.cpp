@@ -1,0 +1,247 @@
+// Surfels (ray/surfels): one disc per valid depth pixel, its normal, the radius that covers the
+// pixel's footprint without cracks and never bridges a depth edge, the per-pixel edge and
+// smooth-block flags, and the radius cap at grazing angles.
+
+#include <gtest/gtest.h>
+
+#include <algorithm>
+#include <cmath>
+#include <functional>
+#include <limits>
+#include <vector>
+
+#include "hard_case_support.h"
+#include "odibr/depth_codec.h"
+#include "odibr/lightfield.h"
+#include "ray/surfels.h"
+
+namespace odibr {
+namespace {
+
+using namespace test;
+
+// Where the four corner rays of pixel (x, y) meet a plane through p (camera frame): the
+// farthest corner from p, +inf when a ray misses the plane.
+double footprintCircumradius(const Camera& cam, int x, int y, const Vec3d& p, const Vec3d& normal) {
+    double radius = 0;
+    for (const Vec2d& corner :
+         {Vec2d(x, y), Vec2d(x + 1, y), Vec2d(x, y + 1), Vec2d(x + 1, y + 1)}) {
+        const Vec3d ray = cam.directionCamera(corner);
+        const double denom = ray.dot(normal);
+        const double s = p.dot(normal) / denom;
+        if (!(std::abs(denom) > 1e-12) || !(s > 0)) return std::numeric_limits<double>::infinity();
+        radius = std::max(radius, (ray * s - p).norm());
+    }
+    return radius;
+}
+
+// A view of 70° whose planar depth is given per pixel (surfels need no colour).
+View viewWithDepth(int width, int height, const std::function<float(int x, int y)>& depth,
+                   const Vec3d& centre = Vec3d::Zero(), const YawPitchRoll& angles = {}) {
+    View v;
+    v.entry.camera = perspectiveView(cameraSettings(width, height, 70), centre, angles);
+    v.color = Image(width, height, 3, 0.5f);
+    v.depth = Image(width, height, 1);
+    for (int y = 0; y < height; ++y) {
+        for (int x = 0; x < width; ++x) v.depth.at(x, y) = depth(x, y);
+    }
+    return v;
+}
+
+// The camera-frame point a surfel stands for: its centre, back in the camera's frame.
+Vec3d cameraPoint(const View& v, const SurfelSet& s, std::size_t i) {
+    return v.camera().toCamera(s.centre(i).cast<double>() + s.origin);
+}
+
+// Slots follow the scanline order of the valid pixels; each centre is its pixel centre
+// unprojected (within float rounding of the offset from `origin`).
+TEST(Surfels, OneSurfelPerValidPixel) {
+    const float nan = std::numeric_limits<float>::quiet_NaN();
+    const View v = viewWithDepth(16, 12,
+                                 [&](int x, int y) {
+                                     if ((x + 3 * y) % 7 == 0) return 0.0f;
+                                     if (x == 5 && y == 4) return nan;
+                                     return 1.5f + 0.01f * float(x) + 0.02f * float(y);
+                                 },
+                                 {1000, -20, 3}, {20, -5, 3});
+    const Vec3d origin(1000.1, -20.2, 3.3);
+    const SurfelSet s = buildSurfels(v, origin);
+    std::vector<std::uint32_t> valid;
+    for (std::uint32_t p = 0; p < 16 * 12; ++p) {
+        if (isValidDepth(v.depth.pixels[p])) valid.push_back(p);
+    }
+    ASSERT_EQ(valid.size(), 16u * 12 - 28 - 1);
+    ASSERT_EQ(s.size(), valid.size());
+    EXPECT_EQ(s.origin, origin);
+    EXPECT_EQ(s.pixel_flags.size(), 16u * 12);
+    for (std::size_t i = 0; i < s.size(); ++i) {
+        ASSERT_EQ(s.pixel(i), valid[i]) << i;
+        const int x = int(valid[i] % 16), y = int(valid[i] / 16);
+        const Vec3d expected = v.camera().unprojectCamera({x + 0.5, y + 0.5}, v.depth.at(x, y));
+        EXPECT_LE((cameraPoint(v, s, i) - expected).norm(), 1e-6) << x << "," << y;
+        EXPECT_GT(s.radius(i), 0.0f);
+        EXPECT_NEAR(s.normal(i).norm(), 1.0f, 1e-6f);
+    }
+}
+
+// A tilted plane: every normal is the plane's (within float rounding), and every disc's radius
+// is the circumradius of its pixel's footprint on the plane, so that the discs of neighbouring
+// pixels cover the plane without cracks and reach no farther.
+TEST(Surfels, PlaneNormalsExactAndRadiiCoverThePixelFootprint) {
+    // The plane n·p = d in the camera frame, met at 24° incidence on the axis and up to 45° in
+    // the corners; neighbouring depths differ by less than the 5 % edge threshold.
+    const Vec3d n = Vec3d(0.4, -0.2, -1).normalized();
+    const double d = -2.0;
+    View v = viewWithDepth(48, 36, [](int, int) { return 1.0f; }, {0.2, 0.1, -0.3}, {-15, 10, 30});
+    for (int y = 0; y < 36; ++y) {
+        for (int x = 0; x < 48; ++x) {
+            const Vec3d ray = v.camera().unprojectCamera({x + 0.5, y + 0.5}, 1.0);
+            v.depth.at(x, y) = float(d / n.dot(ray));
+        }
+    }
+    const SurfelSet s = buildSurfels(v, v.camera().C);
+    ASSERT_EQ(s.size(), 48u * 36);
+    const Vec3d n_world = v.camera().R_wc * n;
+    double worst_normal = 0, worst_radius = 0;
+    for (std::size_t i = 0; i < s.size(); ++i) {
+        const int x = int(s.pixel(i) % 48), y = int(s.pixel(i) / 48);
+        worst_normal = std::max(worst_normal, (s.normal(i).cast<double>() - n_world).norm());
+        const double footprint = footprintCircumradius(v.camera(), x, y, cameraPoint(v, s, i), n);
+        worst_radius = std::max(worst_radius, std::abs(s.radius(i) / footprint - 1));
+        EXPECT_EQ(s.pixel_flags[s.pixel(i)] & kEdgePixel, 0) << x << "," << y;
+    }
+    // Measured: 3.5e-6 and 3.1e-6 (float depth and centres); discs facing the camera would miss
+    // the footprint by up to 43 %.
+    EXPECT_LE(worst_normal, 1e-5);
+    EXPECT_LE(worst_radius, 1e-5);
+}
+
+// A step: the left 8 columns at 1 m, the right 8 at 1.5 m, fronto-parallel. No disc on the near
+// side covers the ray of any pixel on the far side (the gap stays a hole), each side keeps
+// discs facing the camera, and the flags mark exactly the two columns beside the step (edge
+// pixels) and the 4 × 4 blocks that do not touch them (smooth blocks).
+TEST(Surfels, DepthStepIsNeverBridgedAndFlagged) {
+    const View v = viewWithDepth(16, 12, [](int x, int) { return x < 8 ? 1.0f : 1.5f; });
+    const Camera& cam = v.camera();
+    const SurfelSet s = buildSurfels(v, Vec3d::Zero());
+    ASSERT_EQ(s.size(), 16u * 12);
+    std::size_t near_beside_step = 0;
+    for (std::size_t i = 0; i < s.size(); ++i) {
+        const int x = int(s.pixel(i) % 16);
+        const Vec3d normal = cam.R_wc.transpose() * s.normal(i).cast<double>();
+        EXPECT_LE((normal - Vec3d(0, 0, -1)).norm(), 1e-6) << "surfel " << i;
+        if (x >= 8) continue;
+        const Vec3d centre = cameraPoint(v, s, i);
+        for (int fy = 0; fy < 12; ++fy) {
+            for (int fx = 8; fx < 16; ++fx) {
+                // Where the far pixel's centre ray meets the near disc's plane (z = 1).
+                const Vec3d ray = cam.directionCamera({fx + 0.5, fy + 0.5});
+                const Vec3d hit = ray * (centre.z() / ray.z());
+                EXPECT_GT((hit - centre).norm(), double(s.radius(i)))
+                    << "the disc of " << x << "," << s.pixel(i) / 16 << " covers " << fx << ","
+                    << fy;
+            }
+        }
+        near_beside_step += x == 7;
+    }
+    EXPECT_EQ(near_beside_step, 12u);
+    for (int y = 0; y < 12; ++y) {
+        for (int x = 0; x < 16; ++x) {
+            const std::uint8_t flags = s.pixel_flags[std::size_t(y) * 16 + x];
+            const bool edge = x == 7 || x == 8;
+            // The block from (x − 1, y − 1) to (x + 2, y + 2) inside the image, clear of both.
+            const bool smooth =
+                x >= 1 && y >= 1 && x <= 16 - 3 && y <= 12 - 3 && (x + 2 <= 6 || x - 1 >= 9);
+            EXPECT_EQ(bool(flags & kEdgePixel), edge) << x << "," << y;
+            EXPECT_EQ(bool(flags & kSmoothBlock), smooth) << x << "," << y;
+        }
+    }
+}
+
+// A missing pixel is an edge for its 8 neighbours, and no smooth block contains it.
+TEST(Surfels, MissingDepthFlagsItsNeighbours) {
+    const View v =
+        viewWithDepth(16, 12, [](int x, int y) { return x == 6 && y == 5 ? 0.0f : 2.0f; });
+    const SurfelSet s = buildSurfels(v, Vec3d::Zero());
+    ASSERT_EQ(s.size(), 16u * 12 - 1);
+    for (int y = 0; y < 12; ++y) {
+        for (int x = 0; x < 16; ++x) {
+            const std::uint8_t flags = s.pixel_flags[std::size_t(y) * 16 + x];
+            const bool beside = std::abs(x - 6) <= 1 && std::abs(y - 5) <= 1 && !(x == 6 && y == 5);
+            const bool block_clear = x + 2 < 5 || x - 1 > 7 || y + 2 < 4 || y - 1 > 6;
+            EXPECT_EQ(bool(flags & kEdgePixel), beside) << x << "," << y;
+            EXPECT_EQ(bool(flags & kSmoothBlock),
+                      x >= 1 && y >= 1 && x <= 13 && y <= 9 && block_clear)
+                << x << "," << y;
+        }
+    }
+}
+
+// A floor seen from 0.3 m above, out to the horizon: the farther rows meet it at up to ≈ 89.9°.
+SynthScene grazingFloor(double wall_distance) {
+    SynthScene scene;
+    const Texture floor = noiseTexture({0.7, 0.6, 0.4}, {0.2, 0.3, 0.5}, 0.2);
+    scene.objects.push_back(
+        {"floor", Quad{{0, 300, -0.3}, {wall_distance, 0, 0}, {0, -600, 0}}, {floor, 0}});
+    if (wall_distance < 300) {
+        const Texture wall = noiseTexture({0.3, 0.6, 0.7}, {0.8, 0.8, 0.7}, 0.3);
+        scene.objects.push_back(
+            {"wall", Quad{{wall_distance, 300, -0.3}, {0, -600, 0}, {0, 0, 20}}, {wall, 0}});
+    }
+    return scene;
+}
+
+// No surfel's radius exceeds max_stretch × its camera-facing footprint (within float
+// rounding, 1e-5 relative), and the cap is what bounds the farthest rows' discs.
+TEST(HardCases, GrazingSurfelsStayWithinTheRadiusCap) {
+    const SynthScene scene = grazingFloor(300);
+    const Camera cam = perspectiveView(cameraSettings(48, 48), Vec3d::Zero(), {0, 0, 0});
+    const LightField lf = synthLightField(scene, {cam}, 1);
+    const SurfelSettings settings;
+    const SurfelSet surfels = buildSurfels(lf.views[0], Vec3d::Zero(), settings);
+    ASSERT_GT(surfels.size(), 48u * 20);
+    const Vec3d floor_normal = cam.R_wc.transpose() * Vec3d::UnitZ();
+    std::size_t capped = 0;
+    for (std::size_t i = 0; i < surfels.size(); ++i) {
+        // A surfel's centre is its pixel's centre unprojected.
+        const Vec3d world = surfels.centre(i).cast<double>() + surfels.origin;
+        const auto projected = cam.project(world);
+        ASSERT_TRUE(projected.has_value());
+        const int x = int(projected->pixel.x()), y = int(projected->pixel.y());
+        const Vec3d p = cam.toCamera(world);
+        const double facing = footprintCircumradius(cam, x, y, p, -p.normalized());
+        const double cap = settings.max_stretch * facing;
+        const double radius = surfels.radius(i);
+        ASSERT_TRUE(std::isfinite(radius) && radius > 0) << x << "," << y;
+        EXPECT_LE(radius, cap * (1 + 1e-5)) << x << "," << y;
+        capped += footprintCircumradius(cam, x, y, p, floor_normal) > 1.01 * cap;
+    }
+    EXPECT_GT(capped, 48u) << "the cap binds on the rows near the horizon";
+}
+
+// Rendering the grazing floor: no disc stands in front of the true surface by more than the
+// depth step to a neighbouring pixel (or 5 %, where that is smaller) on more than 0.5 % of the
+// covered pixels. Where rows differ by more than the 5 % edge threshold the floor counts as
+// depth edges and its discs face their cameras, so only that far may they reach.
+TEST_P(BothRenderers, GrazingFloorGrowsNoDiscs) {
+    const std::string method = GetParam();
+    const SynthScene scene = grazingFloor(6);
+    const LightField lf = synthLightField(scene, frontRig(cameraSettings(48, 48), 0.05));
+    const Camera view = perspectiveView(cameraSettings(48, 48), {0.01, 0.015, -0.01}, {0, 0, 0});
+    const Film film = renderAuto(method, lf, view);
+    ASSERT_TRUE(filmIsSane(film, rayWeightBound(method, lf)));
+    const Truth truth = truthOf(scene, view);
+    std::size_t covered = 0, in_front = 0;
+    for (std::size_t p = 0; p < film.holes.size(); ++p) {
+        if (film.holes[p] || truth.depth.pixels[p] == 0) continue;
+        ++covered;
+        const double reach = std::max(0.05, neighbourChange(truth.depth, p));
+        in_front += film.depth.pixels[p] < (1 - reach) * truth.depth.pixels[p];
+    }
+    EXPECT_LE(double(in_front), 0.005 * double(covered)) << method;
+    const Tolerance tol{method == "ray" ? 1e-3 : 1e-2, 0.97, 0.05, 30};
+    expectMatchesTruth(method, film, truth, "grazing floor", tol);
+}
+
+}  // namespace
+}  // namespace odibr

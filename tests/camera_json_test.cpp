@@ -22,7 +22,7 @@ using namespace test;
 
 CameraEntry perspectiveEntry() {
     CameraEntry e;
-    e.camera = makeCamera(cameraSettings(640, 360, 72.5), "cam_7", {1.25, -0.1 / 3, 2e-7},
+    e.camera = makeCamera(cameraSettings(640, 360, 72.5), "cam_7", {1.2345678901234, -0.1 / 3, 2e-7},
                           worldFromCameraFromMpeg({-33.3, 12.1, 175.2}));
     e.camera.fx = 501.123456789, e.camera.fy = 499.876543211;
     e.camera.cx = 320.3, e.camera.cy = 179.7;

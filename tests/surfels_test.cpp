@@ -35,11 +35,12 @@ double footprintCircumradius(const Camera& cam, int x, int y, const Vec3d& p, co
     return radius;
 }
 
-// A view of 70° whose planar depth is given per pixel (surfels need no colour).
+// A view whose planar depth is given per pixel (surfels need no colour).
 View viewWithDepth(int width, int height, const std::function<float(int x, int y)>& depth,
-                   const Vec3d& centre = Vec3d::Zero(), const YawPitchRoll& angles = {}) {
+                   const Vec3d& centre = Vec3d::Zero(), const YawPitchRoll& angles = {},
+                   double fov_deg = 70) {
     View v;
-    v.entry.camera = perspectiveView(cameraSettings(width, height, 70), centre, angles);
+    v.entry.camera = perspectiveView(cameraSettings(width, height, fov_deg), centre, angles);
     v.color = Image(width, height, 3, 0.5f);
     v.depth = Image(width, height, 1);
     for (int y = 0; y < height; ++y) {
@@ -116,35 +117,17 @@ TEST(Surfels, PlaneNormalsExactAndRadiiCoverThePixelFootprint) {
     EXPECT_LE(worst_radius, 1e-5);
 }
 
-// A step: the left 8 columns at 1 m, the right 8 at 1.5 m, fronto-parallel. No disc on the near
-// side covers the ray of any pixel on the far side (the gap stays a hole), each side keeps
+// A step: the left 8 columns at 1 m, the right 8 at 1.5 m, fronto-parallel. Both sides keep
 // discs facing the camera, and the flags mark exactly the two columns beside the step (edge
 // pixels) and the 4 × 4 blocks that do not touch them (smooth blocks).
-TEST(Surfels, DepthStepIsNeverBridgedAndFlagged) {
+TEST(Surfels, DepthStepFlagsEdgePixelsAndSmoothBlocks) {
     const View v = viewWithDepth(16, 12, [](int x, int) { return x < 8 ? 1.0f : 1.5f; });
-    const Camera& cam = v.camera();
     const SurfelSet s = buildSurfels(v, Vec3d::Zero());
     ASSERT_EQ(s.size(), 16u * 12);
-    std::size_t near_beside_step = 0;
     for (std::size_t i = 0; i < s.size(); ++i) {
-        const int x = int(s.pixel(i) % 16);
-        const Vec3d normal = cam.R_wc.transpose() * s.normal(i).cast<double>();
+        const Vec3d normal = v.camera().R_wc.transpose() * s.normal(i).cast<double>();
         EXPECT_LE((normal - Vec3d(0, 0, -1)).norm(), 1e-6) << "surfel " << i;
-        if (x >= 8) continue;
-        const Vec3d centre = cameraPoint(v, s, i);
-        for (int fy = 0; fy < 12; ++fy) {
-            for (int fx = 8; fx < 16; ++fx) {
-                // Where the far pixel's centre ray meets the near disc's plane (z = 1).
-                const Vec3d ray = cam.directionCamera({fx + 0.5, fy + 0.5});
-                const Vec3d hit = ray * (centre.z() / ray.z());
-                EXPECT_GT((hit - centre).norm(), double(s.radius(i)))
-                    << "the disc of " << x << "," << s.pixel(i) / 16 << " covers " << fx << ","
-                    << fy;
-            }
-        }
-        near_beside_step += x == 7;
     }
-    EXPECT_EQ(near_beside_step, 12u);
     for (int y = 0; y < 12; ++y) {
         for (int x = 0; x < 16; ++x) {
             const std::uint8_t flags = s.pixel_flags[std::size_t(y) * 16 + x];
@@ -156,6 +139,46 @@ TEST(Surfels, DepthStepIsNeverBridgedAndFlagged) {
             EXPECT_EQ(bool(flags & kSmoothBlock), smooth) << x << "," << y;
         }
     }
+}
+
+// The top half a plane turned 62° about the image's vertical axis (neighbouring depths within
+// 3.2 %, so one surface whose footprints are 2–4.5 pixels long and one pixel high), the bottom
+// half a wall 5 m away. A circumscribing disc would reach the rays of the wall's pixels below
+// it; no disc of the near surface covers any of them, so the gap between the two stays a hole.
+TEST(Surfels, DepthEdgesAreNeverBridged) {
+    const int w = 64, h = 48;
+    const double tilt = 62 * M_PI / 180;
+    const Vec3d n(std::sin(tilt), 0, -std::cos(tilt));  // through (0, 0, 1), facing the camera
+    View v = viewWithDepth(
+        w, h, [](int, int) { return 5.0f; }, Vec3d::Zero(), {}, 30);
+    const Camera& cam = v.camera();
+    for (int y = 0; y < h / 2; ++y) {
+        for (int x = 0; x < w; ++x) {
+            const Vec3d ray = cam.unprojectCamera({x + 0.5, y + 0.5}, 1.0);
+            v.depth.at(x, y) = float(n.z() / n.dot(ray));
+        }
+    }
+    const SurfelSet s = buildSurfels(v, Vec3d::Zero());
+    ASSERT_EQ(s.size(), std::size_t(w) * h);
+    std::size_t near_beside_step = 0;
+    for (std::size_t i = 0; i < s.size(); ++i) {
+        const int x = int(s.pixel(i) % w), y = int(s.pixel(i) / w);
+        if (y >= h / 2) continue;
+        const Vec3d centre = cameraPoint(v, s, i);
+        const Vec3d normal = cam.R_wc.transpose() * s.normal(i).cast<double>();
+        ASSERT_LE((normal - n).norm(), 1e-5) << x << "," << y;
+        for (int fy = h / 2; fy < h; ++fy) {
+            for (int fx = std::max(0, x - 8); fx < std::min(w, x + 9); ++fx) {
+                // Where the wall pixel's centre ray meets the near disc's plane.
+                const Vec3d ray = cam.directionCamera({fx + 0.5, fy + 0.5});
+                const Vec3d hit = ray * (centre.dot(n) / ray.dot(n));
+                EXPECT_GT((hit - centre).norm(), double(s.radius(i)))
+                    << "the disc of " << x << "," << y << " covers " << fx << "," << fy;
+            }
+        }
+        near_beside_step += y == h / 2 - 1;
+    }
+    EXPECT_EQ(near_beside_step, std::size_t(w));
 }
 
 // A missing pixel is an edge for its 8 neighbours, and no smooth block contains it.

@@ -147,7 +147,7 @@ TEST(Surfels, DepthStepFlagsEdgePixelsAndSmoothBlocks) {
 // it; no disc of the near surface covers any of them, so the gap between the two stays a hole.
 TEST(Surfels, DepthEdgesAreNeverBridged) {
     const int w = 64, h = 48;
-    const double tilt = 62 * M_PI / 180;
+    const double tilt = radians(62);
     const Vec3d n(std::sin(tilt), 0, -std::cos(tilt));  // through (0, 0, 1), facing the camera
     View v = viewWithDepth(
         w, h, [](int, int) { return 5.0f; }, Vec3d::Zero(), {}, 30);

@@ -103,24 +103,25 @@ endif()
 
 if(ODIBR_BUILD_BENCH)
   find_package(benchmark REQUIRED)
-  # bench/render_bench.cpp is a program of its own (odibr_render_bench); bench_support.cpp is
-  # shared by both programs.
-  file(GLOB ODIBR_BENCH_SOURCES CONFIGURE_DEPENDS bench/*.cpp)
-  list(FILTER ODIBR_BENCH_SOURCES EXCLUDE REGEX "/bench/(render_bench|bench_support)\\.cpp$")
-  if(ODIBR_BENCH_SOURCES)
-    add_library(odibr_bench_support STATIC bench/bench_support.cpp)
+  # bench/*.cpp but odibr_bench.cpp: what both programs share (data, machine, settings,
+  # running a setting, tables, plots); bench/render_bench/: odibr_render_bench, a file per
+  # subcommand.
+  file(GLOB ODIBR_BENCH_SUPPORT_SOURCES CONFIGURE_DEPENDS bench/*.cpp)
+  list(FILTER ODIBR_BENCH_SUPPORT_SOURCES EXCLUDE REGEX "/bench/odibr_bench\\.cpp$")
+  file(GLOB ODIBR_RENDER_BENCH_SOURCES CONFIGURE_DEPENDS bench/render_bench/*.cpp)
+  if(ODIBR_BENCH_SUPPORT_SOURCES)
+    add_library(odibr_bench_support STATIC ${ODIBR_BENCH_SUPPORT_SOURCES})
     target_compile_options(odibr_bench_support PRIVATE ${ODIBR_WARNINGS})
     target_compile_definitions(odibr_bench_support PRIVATE ODIBR_SOURCE_DIR="${CMAKE_SOURCE_DIR}")
     target_link_libraries(odibr_bench_support PUBLIC odibr_lib odibr_cli_options
                                                 nlohmann_json::nlohmann_json)
-    target_include_directories(odibr_bench_support PUBLIC src)
+    target_include_directories(odibr_bench_support PUBLIC src bench)
 
-    add_executable(odibr_bench ${ODIBR_BENCH_SOURCES})
+    add_executable(odibr_bench bench/odibr_bench.cpp)
     target_compile_options(odibr_bench PRIVATE ${ODIBR_WARNINGS})
-    target_include_directories(odibr_bench PRIVATE src)
     target_link_libraries(odibr_bench PRIVATE odibr_bench_support benchmark::benchmark)
 
-    add_executable(odibr_render_bench bench/render_bench.cpp)
+    add_executable(odibr_render_bench ${ODIBR_RENDER_BENCH_SOURCES})
     target_compile_options(odibr_render_bench PRIVATE ${ODIBR_WARNINGS})
     target_link_libraries(odibr_render_bench PRIVATE odibr_bench_support CLI11::CLI11)
     set_target_properties(odibr_bench odibr_render_bench PROPERTIES

@@ -1,6 +1,5 @@
 // odibr eval PRED_DIR GT_DIR: compares rendered views with ground truth by camera name.
 
-#include <array>
 #include <cmath>
 #include <cstdio>
 #include <map>
@@ -9,6 +8,7 @@
 #include "commands.h"
 #include "odibr/atomic_file.h"
 #include "odibr/error.h"
+#include "odibr/evaluate.h"
 #include "odibr/film.h"
 #include "odibr/image_io.h"
 #include "odibr/lightfield.h"
@@ -25,19 +25,13 @@ struct EvalArgs {
     bool heatmap = false, histogram = false;
 };
 
-// The figures of one view, in report order.
-enum Figure { kPsnr, kPsnrValid, kHoleFraction, kSsim, kWsPsnr, kDepthMedian, kDepthP95, kFigures };
-constexpr std::array<const char*, kFigures> kKeys = {
-    "psnr", "psnr_valid", "hole_fraction", "ssim", "ws_psnr", "depth_rel_median", "depth_rel_p95"};
-using Figures = std::array<double, kFigures>;
-
 nlohmann::json number(double v) {
     return std::isfinite(v) ? nlohmann::json(v) : nlohmann::json();
 }
 
-nlohmann::json figuresJson(const Figures& values) {
+nlohmann::json figuresJson(const ViewFigures& values) {
     nlohmann::json out = nlohmann::json::object();
-    for (int k = 0; k < kFigures; ++k) out[kKeys[k]] = number(values[k]);
+    for (const FigureKey& figure : kFigureKeys) out[figure.key] = number(values.*figure.member);
     return out;
 }
 
@@ -55,31 +49,24 @@ Image sizedAs(const fs::path& file, StoredImage stored, const Camera& camera) {
     return std::move(stored.image);
 }
 
-// One rendered view and its ground truth.
-struct ViewPair {
-    Image prediction, reference;
-    std::vector<std::uint8_t> holes;  // empty when the view has no hole mask
-};
-
-ViewPair loadPair(const fs::path& pred_dir, const CameraEntry& entry, const fs::path& gt_dir,
-                  const CameraEntry& truth) {
-    ViewPair pair;
-    const fs::path pred_color = colorFileOf(pred_dir, entry);
-    const fs::path gt_color = colorFileOf(gt_dir, truth);
-    // Colour is validated as a light field's (size, channels, bit depth); compared encoded.
-    pair.prediction = srgbEncoded(loadColor(pred_color, entry));
-    pair.reference = srgbEncoded(loadColor(gt_color, truth));
+// One rendered view and its ground truth; no holes when the view has no hole mask.
+EncodedPair loadPair(const fs::path& pred_dir, const CameraEntry& entry, const fs::path& gt_dir,
+                     const CameraEntry& truth) {
+    // Colour is validated as a light field's (size, channels, bit depth).
+    const Image prediction = loadColor(colorFileOf(pred_dir, entry), entry);
+    const Image reference = loadColor(colorFileOf(gt_dir, truth), truth);
+    std::vector<std::uint8_t> holes;
     const fs::path hole_file = pred_dir / filmFilesOf(entry.camera.name).holes;
     if (fs::exists(hole_file)) {
         const Image mask = sizedAs(
             hole_file, readImageFile(hole_file, "camera '" + entry.camera.name + "' hole mask"),
             entry.camera);
-        pair.holes.resize(mask.pixelCount());
-        for (std::size_t p = 0; p < pair.holes.size(); ++p) {
-            pair.holes[p] = mask.pixels[p * mask.channels] > 0.5f;
+        holes.resize(mask.pixelCount());
+        for (std::size_t p = 0; p < holes.size(); ++p) {
+            holes[p] = mask.pixels[p * mask.channels] > 0.5f;
         }
     }
-    return pair;
+    return encodedPair(prediction, reference, std::move(holes));
 }
 
 // Relative depth error where the rendered depth (<Name>_depth.exr) and a ground-truth depth
@@ -99,20 +86,6 @@ DepthError depthErrorOf(const fs::path& pred_dir, const CameraEntry& entry, cons
     return depthError(predicted, reference, holes);
 }
 
-Figures figuresOf(const ViewPair& pair, const Camera& camera, const DepthError& depth) {
-    double hole_count = 0;
-    for (auto h : pair.holes) hole_count += h;
-    Figures v;
-    v[kPsnr] = psnr8(pair.prediction, pair.reference);
-    v[kPsnrValid] = psnr8(pair.prediction, pair.reference, pair.holes);
-    v[kHoleFraction] = hole_count / double(pair.prediction.pixelCount());
-    v[kSsim] = ssim8(pair.prediction, pair.reference);
-    v[kWsPsnr] = wsPsnr8(pair.prediction, pair.reference, camera);
-    v[kDepthMedian] = depth.rel_median;
-    v[kDepthP95] = depth.rel_p95;
-    return v;
-}
-
 // A right-aligned table cell; "-" where the figure is undefined.
 std::string cell(double v, int width, int precision, double scale = 1.0) {
     char text[64];
@@ -124,15 +97,16 @@ std::string cell(double v, int width, int precision, double scale = 1.0) {
     return text;
 }
 
-void printRow(const std::string& name, const Figures& v) {
-    std::printf("%-28s %s %s %s %s %s %s %s\n", name.c_str(), cell(v[kPsnr], 9, 3).c_str(),
-                cell(v[kPsnrValid], 11, 3).c_str(), cell(v[kHoleFraction], 9, 3, 100).c_str(),
-                cell(v[kSsim], 7, 4).c_str(), cell(v[kWsPsnr], 9, 3).c_str(),
-                cell(v[kDepthMedian], 12, 4, 100).c_str(), cell(v[kDepthP95], 12, 4, 100).c_str());
+void printRow(const std::string& name, const ViewFigures& v) {
+    std::printf("%-28s %s %s %s %s %s %s %s\n", name.c_str(), cell(v.psnr, 9, 3).c_str(),
+                cell(v.psnr_valid, 11, 3).c_str(), cell(v.hole_fraction, 9, 3, 100).c_str(),
+                cell(v.ssim, 7, 4).c_str(), cell(v.ws_psnr, 9, 3).c_str(),
+                cell(v.depth_rel_median, 12, 4, 100).c_str(),
+                cell(v.depth_rel_p95, 12, 4, 100).c_str());
 }
 
-void writePictures(const fs::path& dir, const std::string& name, const ViewPair& pair, bool heatmap,
-                   bool histogram) {
+void writePictures(const fs::path& dir, const std::string& name, const EncodedPair& pair,
+                   bool heatmap, bool histogram) {
     if (heatmap) {
         writeImageFile(dir / (name + "_error.png"),
                        errorHeatmap(pair.prediction, pair.reference, pair.holes),
@@ -174,25 +148,22 @@ int runEval(const EvalArgs& args) {
 
     // First every figure: whatever can fail on bad input fails before a file is written.
     nlohmann::json views = nlohmann::json::array();
-    Figures sums{}, counts{};
+    std::vector<ViewFigures> figures;
     std::printf("%-28s %9s %11s %9s %7s %9s %12s %12s\n", "view", "psnr", "psnr_valid", "holes %",
                 "ssim", "ws_psnr", "depth_med %", "depth_p95 %");
     for (std::size_t i = 0; i < predicted.cameras.size(); ++i) {
         const CameraEntry& entry = predicted.cameras[i];
-        const ViewPair pair = loadPair(pred_dir, entry, gt_dir, *matches[i]);
+        const EncodedPair pair = loadPair(pred_dir, entry, gt_dir, *matches[i]);
         const DepthError depth = depthErrorOf(pred_dir, entry, gt_dir, *matches[i], pair.holes);
-        const Figures values = figuresOf(pair, entry.camera, depth);
-        for (int k = 0; k < kFigures; ++k) {
-            if (std::isfinite(values[k])) sums[k] += values[k], ++counts[k];
-        }
+        const ViewFigures values = evaluateView(pair, entry.camera, depth);
+        figures.push_back(values);
         printRow(entry.camera.name, values);
         std::fflush(stdout);
         nlohmann::json view = figuresJson(values);
         view["name"] = entry.camera.name;
         views.push_back(std::move(view));
     }
-    Figures mean;
-    for (int k = 0; k < kFigures; ++k) mean[k] = counts[k] ? sums[k] / counts[k] : std::nan("");
+    const ViewFigures mean = meanFigures(figures);
     printRow("mean", mean);
 
     if (args.heatmap || args.histogram) {

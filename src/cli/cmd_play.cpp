@@ -9,8 +9,8 @@
 #include "commands.h"
 #include "odibr/atomic_file.h"
 #include "odibr/error.h"
+#include "odibr/evaluate.h"
 #include "odibr/image_io.h"
-#include "odibr/metrics.h"
 #include "odibr/play.h"
 #include "odibr/rig.h"
 #include "options.h"
@@ -104,8 +104,7 @@ int runPlay(const PlayArgs& args) {
             << views[i].C.z() << ',' << names << ',' << stats.reused << ',' << stats.load_seconds
             << ',' << stats.render_seconds << ',' << film.holeFraction();
         if (!gt.views.empty()) {
-            const double psnr =
-                psnr8(srgbEncoded(film.rgb), srgbEncoded(gt.views[i].color), film.holes);
+            const double psnr = evaluateFilm(film, gt.views[i]).psnr_valid;
             csv << ',' << psnr;
             if (std::isfinite(psnr)) {
                 psnr_total += psnr;

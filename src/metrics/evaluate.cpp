@@ -1,0 +1,52 @@
+#include "odibr/evaluate.h"
+
+#include <utility>
+
+#include "odibr/error.h"
+#include "odibr/image_io.h"
+
+namespace odibr {
+
+EncodedPair encodedPair(const Image& rendered, const Image& truth,
+                        std::vector<std::uint8_t> holes) {
+    return {srgbEncoded(rendered), srgbEncoded(truth), std::move(holes)};
+}
+
+ViewFigures evaluateView(const EncodedPair& pair, const Camera& camera, const DepthError& depth) {
+    double hole_count = 0;
+    for (const std::uint8_t h : pair.holes) hole_count += h;
+    ViewFigures v;
+    v.psnr = psnr8(pair.prediction, pair.reference);
+    v.psnr_valid = psnr8(pair.prediction, pair.reference, pair.holes);
+    v.hole_fraction = hole_count / double(pair.prediction.pixelCount());
+    v.ssim = ssim8(pair.prediction, pair.reference);
+    v.ws_psnr = wsPsnr8(pair.prediction, pair.reference, camera);
+    v.depth_rel_median = depth.rel_median;
+    v.depth_rel_p95 = depth.rel_p95;
+    return v;
+}
+
+ViewFigures evaluateFilm(const Film& film, const View& truth) {
+    if (film.width() != truth.color.width || film.height() != truth.color.height) {
+        throw Error("", "ground truth", truth.camera().name, "differs in size from the render");
+    }
+    const bool has_depth = !film.depth.pixels.empty() && !truth.depth.pixels.empty();
+    const DepthError depth =
+        has_depth ? depthError(film.depth, truth.depth, film.holes) : DepthError{};
+    return evaluateView(encodedPair(film.rgb, truth.color, film.holes), truth.camera(), depth);
+}
+
+ViewFigures meanFigures(const std::vector<ViewFigures>& views) {
+    ViewFigures mean;
+    for (const FigureKey& figure : kFigureKeys) {
+        double sum = 0;
+        std::size_t count = 0;
+        for (const ViewFigures& v : views) {
+            if (std::isfinite(v.*figure.member)) sum += v.*figure.member, ++count;
+        }
+        mean.*figure.member = count ? sum / double(count) : std::nan("");
+    }
+    return mean;
+}
+
+}  // namespace odibr

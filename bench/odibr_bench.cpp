@@ -12,8 +12,13 @@
 #include <map>
 #include <memory>
 
-#include "bench_support.h"
+#include "data.h"
+#include "machine.h"
+#include "odibr/disk_window.h"
+#include "odibr/lightfield.h"
+#include "ray/ray_renderer.h"
 #include "ray/surfels.h"
+#include "warp/forward_warper.h"
 
 namespace odibr::bench {
 namespace {

@@ -1,8 +1,7 @@
 #include "setting.h"
 
-#include <cmath>
 #include <cstdio>
-#include <sstream>
+#include <optional>
 
 #include "odibr/error.h"
 #include "options.h"
@@ -12,29 +11,12 @@ namespace odibr::bench {
 using cli::parseFalloff;
 using cli::parseRounding;
 
-std::vector<std::string> splitList(const std::string& text, char separator) {
-    std::vector<std::string> items;
-    std::stringstream in(text);
-    for (std::string item; std::getline(in, item, separator);) {
-        if (!item.empty()) items.push_back(item);
-    }
-    return items;
-}
-
 namespace {
 
 double parsePositive(const std::string& text, const std::string& field, const std::string& whole) {
-    std::size_t used = 0;
-    double value = 0;
-    try {
-        value = std::stod(text, &used);
-    } catch (const std::exception&) {
-        used = 0;
-    }
-    if (used != text.size() || !std::isfinite(value) || !(value > 0)) {
-        throw Error("", field, whole, "'" + text + "' is not a positive number");
-    }
-    return value;
+    const std::optional<double> value = cli::positiveNumber(text);
+    if (!value) throw Error("", field, whole, "'" + text + "' is not a positive number");
+    return *value;
 }
 
 std::string shortNumber(double v) {
@@ -63,7 +45,7 @@ std::string Setting::text() const {
 }
 
 Setting parseSetting(const std::string& text) {
-    const std::vector<std::string> parts = splitList(text, ':');
+    const std::vector<std::string> parts = cli::splitList(text, ':');
     if (parts.empty() || (parts[0] != "ray" && parts[0] != "warp")) {
         throw Error("", "setting", text, "expected ray or warp first");
     }

@@ -30,7 +30,6 @@ struct Setting {
     [[nodiscard]] std::string text() const;  // parses back to the same setting
 };
 [[nodiscard]] Setting parseSetting(const std::string& text);
-[[nodiscard]] std::vector<std::string> splitList(const std::string& text, char separator = ',');
 
 // The radius a setting uses for these views of these inputs.
 [[nodiscard]] RadiusChoice resolveRadius(const Setting& setting, const std::vector<Camera>& inputs,

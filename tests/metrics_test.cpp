@@ -14,6 +14,8 @@
 #include <tuple>
 
 #include "odibr/camera_json.h"
+#include "odibr/error.h"
+#include "odibr/evaluate.h"
 #include "odibr/film.h"
 #include "odibr/image_io.h"
 #include "odibr/metrics.h"
@@ -458,6 +460,53 @@ struct EvalScene {
                    greyImage(kEw, kEh, [](int x, int y) { return texture(x, y) + 3; }));
     }
 };
+
+// ---------------------------------------------------------------------------------------------
+// One view's figures
+
+TEST(Evaluate, FilmFiguresAreTheMetricsOnEncodedColour) {
+    const int w = 24, h = 16;
+    Film film(w, h);
+    film.rgb =
+        srgbDecoded(greyImage(w, h, [](int x, int y) { return x < 4 ? 0 : texture(x, y) + 6; }));
+    View truth;
+    truth.entry = entryOf("P", Projection::Perspective, w, h);
+    truth.color = srgbDecoded(greyImage(w, h, texture));
+    truth.depth = Image(w, h, 1);
+    for (int y = 0; y < h; ++y) {
+        for (int x = 0; x < w; ++x) {
+            film.holes[std::size_t(y) * w + x] = x < 4;
+            truth.depth.at(x, y) = 1.0f + 0.125f * float(x);
+            film.depth.at(x, y) = x < 4 ? 0.0f : 1.02f * truth.depth.at(x, y);
+        }
+    }
+    const ViewFigures v = evaluateFilm(film, truth);
+    const Image p = srgbEncoded(film.rgb), r = srgbEncoded(truth.color);
+    EXPECT_EQ(v.psnr, psnr8(p, r));
+    EXPECT_EQ(v.psnr_valid, psnr8(p, r, film.holes));
+    EXPECT_EQ(v.hole_fraction, 4.0 / 24.0);
+    EXPECT_EQ(v.ssim, ssim8(p, r));
+    EXPECT_TRUE(std::isnan(v.ws_psnr));  // perspective
+    const DepthError depth = depthError(film.depth, truth.depth, film.holes);
+    EXPECT_EQ(v.depth_rel_median, depth.rel_median);
+    EXPECT_EQ(v.depth_rel_p95, depth.rel_p95);
+    EXPECT_NEAR(v.depth_rel_median, 0.02, 1e-6);
+
+    film.depth = Image();  // no rendered depth: no depth figures
+    EXPECT_TRUE(std::isnan(evaluateFilm(film, truth).depth_rel_median));
+    truth.color = Image(w + 1, h, 3);
+    EXPECT_THROW((void)evaluateFilm(film, truth), Error);
+}
+
+TEST(Evaluate, MeanSkipsUndefinedFigures) {
+    ViewFigures a, b;
+    a.psnr = 30, b.psnr = 40;
+    a.ssim = 0.5;
+    const ViewFigures mean = meanFigures({a, b});
+    EXPECT_EQ(mean.psnr, 35);
+    EXPECT_EQ(mean.ssim, 0.5);
+    EXPECT_TRUE(std::isnan(mean.ws_psnr));
+}
 
 std::vector<std::string> filesIn(const fs::path& dir) {
     std::vector<std::string> names;

@@ -6,6 +6,7 @@
 #include "child_run.h"
 #include "commands.h"
 #include "machine.h"
+#include "options.h"
 #include "report.h"
 #include "setting.h"
 #include "tables.h"
@@ -37,7 +38,7 @@ std::vector<ChildRun> scaleRuns(const ScaleArgs& a) {
     small.views = a.views;
     small.samples = a.samples;
     std::vector<ChildRun> runs;
-    for (const std::string& s : splitList(a.small_settings)) {
+    for (const std::string& s : cli::splitList(a.small_settings)) {
         runs.push_back({small, s, "", a.repeats});
     }
     if (a.skip_large) return runs;
@@ -45,7 +46,7 @@ std::vector<ChildRun> scaleRuns(const ScaleArgs& a) {
     large.rig = "icosphere:3:0.4";
     large.res = 1024;
     large.views = a.large_views;
-    for (const std::string& s : splitList(a.large_settings)) {
+    for (const std::string& s : cli::splitList(a.large_settings)) {
         runs.push_back({large, s, a.large_max_memory, a.large_repeats});
     }
     return runs;

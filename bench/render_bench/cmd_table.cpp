@@ -8,6 +8,7 @@
 #include "machine.h"
 #include "odibr/camera_json.h"
 #include "odibr/lightfield.h"
+#include "options.h"
 #include "report.h"
 #include "setting.h"
 
@@ -29,7 +30,7 @@ struct TableArgs {
 
 // The source every run reads, its bad input failing here rather than in every run.
 SourceArgs checkedSource(const TableArgs& a) {
-    for (const std::string& s : splitList(a.settings)) (void)parseSetting(s);
+    for (const std::string& s : cli::splitList(a.settings)) (void)parseSetting(s);
     SourceArgs source = a.source;
     if (source.light_field.empty() && source.scene.empty()) {
         source.light_field = defaultLightField().string();
@@ -41,7 +42,7 @@ SourceArgs checkedSource(const TableArgs& a) {
 int runTable(const TableArgs& a, const Context& context) {
     const SourceArgs source = checkedSource(a);
     std::vector<ChildRun> children;
-    for (const std::string& s : splitList(a.settings)) {
+    for (const std::string& s : cli::splitList(a.settings)) {
         children.push_back({source, s, a.max_memory, a.repeats});
     }
     const fs::path out(a.out);

@@ -8,6 +8,7 @@
 #include "odibr/error.h"
 #include "odibr/rig.h"
 #include "odibr/synth.h"
+#include "options.h"
 
 namespace odibr::bench {
 
@@ -71,13 +72,13 @@ std::vector<Setting> matrixSettings(const MatrixArgs& a) {
     std::vector<Setting> out;
     for (const char* method : {"ray", "warp"}) {
         for (Falloff falloff : {Falloff::Gaussian, Falloff::Linear}) {
-            for (const std::string& radius : splitList(a.radii)) {
+            for (const std::string& radius : cli::splitList(a.radii)) {
                 const std::string base =
                     std::string(method) + ":" + falloffName(falloff) + ":" + radius;
                 if (std::string(method) == "ray") {
                     out.push_back(parseSetting(base));
                 } else {
-                    for (const std::string& r : splitList(a.roundings)) {
+                    for (const std::string& r : cli::splitList(a.roundings)) {
                         out.push_back(parseSetting(base + ":" + r));
                     }
                 }
@@ -116,7 +117,7 @@ void runCentre(const MatrixArgs& a, const Loaded& data, const RunOptions& option
 void runInputs(const MatrixArgs& a, const Loaded& data, const RunOptions& options,
                MatrixRuns& runs) {
     const std::vector<const View*> truths = data.truths();
-    std::vector<std::string> input_counts = splitList(a.inputs);
+    std::vector<std::string> input_counts = cli::splitList(a.inputs);
     input_counts.push_back("all");
     for (const char* method : {"ray", "warp"}) {
         for (const std::string& n : input_counts) {

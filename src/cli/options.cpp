@@ -90,18 +90,17 @@ std::string flagOf(const std::string& field) {
     return it == flags.end() ? field : it->second;
 }
 
-std::vector<std::string> splitList(const std::string& text) {
+std::vector<std::string> splitList(const std::string& text, char separator) {
     std::vector<std::string> items;
     std::stringstream in(text);
     std::string item;
-    while (std::getline(in, item, ',')) {
+    while (std::getline(in, item, separator)) {
         if (!item.empty()) items.push_back(item);
     }
     return items;
 }
 
-double parseRadius(const std::string& text) {
-    if (text == "auto") return 0.0;
+std::optional<double> positiveNumber(const std::string& text) {
     std::size_t used = 0;
     double value = 0;
     try {
@@ -109,10 +108,15 @@ double parseRadius(const std::string& text) {
     } catch (const std::exception&) {
         used = 0;
     }
-    if (used != text.size() || !std::isfinite(value) || value <= 0) {
-        throw Error("", "--radius", text, "expected auto or a positive number of metres");
-    }
+    if (used != text.size() || !std::isfinite(value) || !(value > 0)) return std::nullopt;
     return value;
+}
+
+double parseRadius(const std::string& text) {
+    if (text == "auto") return 0.0;
+    const std::optional<double> value = positiveNumber(text);
+    if (!value) throw Error("", "--radius", text, "expected auto or a positive number of metres");
+    return *value;
 }
 
 }  // namespace odibr::cli

@@ -4,6 +4,7 @@
 #include <tbb/global_control.h>
 
 #include <memory>
+#include <optional>
 #include <string>
 #include <vector>
 
@@ -13,8 +14,11 @@
 
 namespace odibr::cli {
 
-// "a,b,c" → {"a", "b", "c"}; empty text → {}.
-[[nodiscard]] std::vector<std::string> splitList(const std::string& text);
+// "a,b,c" → {"a", "b", "c"} (empty items dropped); empty text → {}.
+[[nodiscard]] std::vector<std::string> splitList(const std::string& text, char separator = ',');
+
+// The whole of `text` as a finite number > 0; nothing when it is anything else.
+[[nodiscard]] std::optional<double> positiveNumber(const std::string& text);
 
 // "auto" → 0 (meaning: choose), else a positive number of metres.
 [[nodiscard]] double parseRadius(const std::string& text);

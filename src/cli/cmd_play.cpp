@@ -10,7 +10,6 @@
 #include "odibr/atomic_file.h"
 #include "odibr/error.h"
 #include "odibr/evaluate.h"
-#include "odibr/image_io.h"
 #include "odibr/play.h"
 #include "odibr/rig.h"
 #include "options.h"
@@ -42,6 +41,27 @@ std::string frameName(std::size_t i) {
     return name;
 }
 
+// The trace's views: at its poses, else at the gt views' own, one gt view each when given.
+std::vector<Camera> framesOf(const PlayArgs& args, const LightField& gt) {
+    std::vector<Camera> views;
+    if (!args.poses.empty()) {
+        const Camera model = viewModel(args);
+        const std::vector<Pose> poses = readPoseTrace(args.poses);
+        for (std::size_t i = 0; i < poses.size(); ++i)
+            views.push_back(cameraAtPose(model, poses[i], frameName(i)));
+        if (!args.gt.empty() && gt.views.size() != views.size()) {
+            throw Error(args.gt, "cameras", std::to_string(gt.views.size()),
+                        "expected one gt view per pose (" + std::to_string(views.size()) + ")");
+        }
+    } else {
+        for (std::size_t i = 0; i < gt.views.size(); ++i) {
+            views.push_back(gt.views[i].camera());
+            views.back().name = frameName(i);
+        }
+    }
+    return views;
+}
+
 int runPlay(const PlayArgs& args) {
     const auto threads = limitThreads(args.threads);
     if (args.method != "ray" && args.method != "warp") {
@@ -66,22 +86,7 @@ int runPlay(const PlayArgs& args) {
     // Every view of the trace, and its gt view when there is one.
     LightField gt;
     if (!args.gt.empty()) gt = loadLightField(args.gt);
-    std::vector<Camera> views;
-    if (!args.poses.empty()) {
-        const Camera model = viewModel(args);
-        const std::vector<Pose> poses = readPoseTrace(args.poses);
-        for (std::size_t i = 0; i < poses.size(); ++i)
-            views.push_back(cameraAtPose(model, poses[i], frameName(i)));
-        if (!args.gt.empty() && gt.views.size() != views.size()) {
-            throw Error(args.gt, "cameras", std::to_string(gt.views.size()),
-                        "expected one gt view per pose (" + std::to_string(views.size()) + ")");
-        }
-    } else {
-        for (std::size_t i = 0; i < gt.views.size(); ++i) {
-            views.push_back(gt.views[i].camera());
-            views.back().name = frameName(i);
-        }
-    }
+    const std::vector<Camera> views = framesOf(args, gt);
     Player player(args.light_field, settings);
 
     fs::create_directories(args.out);

@@ -154,8 +154,9 @@ if(ODIBR_BUILD_TESTS)
   endif()
   target_compile_options(odibr_tests PRIVATE ${ODIBR_WARNINGS})
   target_include_directories(odibr_tests PRIVATE src tests)
+  # The Embree wrapper's own tests call Embree directly.
   target_link_libraries(odibr_tests PRIVATE odibr_lib odibr_cli_options GTest::gtest GTest::gtest_main
-                                            nlohmann_json::nlohmann_json PkgConfig::OIIO)
+                                            nlohmann_json::nlohmann_json PkgConfig::OIIO embree)
   target_compile_definitions(odibr_tests PRIVATE
     ODIBR_SOURCE_DIR="${CMAKE_SOURCE_DIR}"
     ODIBR_BINARY="$<TARGET_FILE:odibr>")

@@ -137,3 +137,46 @@ endif()
 if(ODIBR_FUZZ)
   add_subdirectory(fuzz)
 endif()
+
+# ---- Python module ---------------------------------------------------------------------------
+# `import odibr` from build/python (PYTHONPATH), built with pybind11 for Debian's interpreter
+# (the one python3-numpy and python3-pytest belong to), tested by the pytest suite in
+# python/tests.
+option(ODIBR_BUILD_PYTHON "Build the odibr Python module (pybind11)" ON)
+if(ODIBR_BUILD_PYTHON AND ODIBR_SANITIZE)
+  message(STATUS "odibr: Python module skipped (a sanitized module cannot load into python3)")
+elseif(ODIBR_BUILD_PYTHON)
+  if(NOT DEFINED Python_EXECUTABLE AND EXISTS /usr/bin/python3)
+    set(Python_EXECUTABLE /usr/bin/python3)
+  endif()
+  set(PYBIND11_FINDPYTHON ON)
+  find_package(pybind11 CONFIG QUIET)
+  if(NOT pybind11_FOUND)
+    message(STATUS "odibr: Python module skipped (pybind11 not found: scripts/install-deps.sh)")
+  else()
+    message(STATUS "odibr: Python module for ${Python_EXECUTABLE} (${Python_VERSION})")
+    # The module is a shared object: the library linked into it must be position independent.
+    set_target_properties(odibr_lib PROPERTIES POSITION_INDEPENDENT_CODE ON)
+    pybind11_add_module(odibr_python MODULE NO_EXTRAS python/odibr_module.cpp)
+    target_compile_options(odibr_python PRIVATE ${ODIBR_WARNINGS})
+    target_link_libraries(odibr_python PRIVATE odibr_lib)
+    set_target_properties(odibr_python PROPERTIES
+      OUTPUT_NAME odibr
+      CXX_VISIBILITY_PRESET hidden
+      LIBRARY_OUTPUT_DIRECTORY ${CMAKE_BINARY_DIR}/python)
+    if(ODIBR_BUILD_TESTS)
+      execute_process(COMMAND ${Python_EXECUTABLE} -c "import numpy, pytest"
+                      RESULT_VARIABLE ODIBR_PYTHON_TEST_DEPS OUTPUT_QUIET ERROR_QUIET)
+      if(ODIBR_PYTHON_TEST_DEPS EQUAL 0)
+        add_test(NAME Python
+          COMMAND ${Python_EXECUTABLE} -m pytest -q -p no:cacheprovider
+                  ${CMAKE_SOURCE_DIR}/python/tests
+          WORKING_DIRECTORY ${CMAKE_SOURCE_DIR})
+        set_tests_properties(Python PROPERTIES TIMEOUT 600 ENVIRONMENT
+          "PYTHONPATH=$<TARGET_FILE_DIR:odibr_python>;ODIBR_BINARY=$<TARGET_FILE:odibr>;ODIBR_SOURCE_DIR=${CMAKE_SOURCE_DIR};PYTHONDONTWRITEBYTECODE=1")
+      else()
+        message(STATUS "odibr: Python tests skipped (numpy or pytest missing for ${Python_EXECUTABLE})")
+      endif()
+    endif()
+  endif()
+endif()

@@ -11,6 +11,7 @@ packages=(
   libeigen3-dev nlohmann-json3-dev libcli11-dev
   libgtest-dev libgmock-dev libbenchmark-dev
   libopenmpi-dev openmpi-bin
+  pybind11-dev python3-dev python3-numpy python3-pytest
 )
 if [ "${1:-}" = fuzz ]; then
   packages+=(clang libclang-rt-dev)

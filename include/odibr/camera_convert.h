@@ -23,6 +23,10 @@ struct YawPitchRoll {
 // Inverse of worldFromCameraFromMpeg(), exact to rounding near gimbal lock too; where the
 // forward axis is exactly vertical (pitch ±90°) only yaw ∓ roll is defined and roll is 0.
 [[nodiscard]] YawPitchRoll mpegFromWorldFromCamera(const Mat3d& R_wc);
+// The angles of mpegFromWorldFromCamera() rounded to the fewest decimals that give back R_wc
+// bit for bit, when some do: angles read from a file are written back as they were, and read
+// again into the same matrix. Otherwise the unrounded angles.
+[[nodiscard]] YawPitchRoll mpegAnglesOf(const Mat3d& R_wc);
 
 struct OpenCvExtrinsics {
     Mat3d R;  // X_cam = R·X_world + t

@@ -2,9 +2,11 @@
 // Image files through OpenImageIO (PNG 8/16-bit, JPEG, EXR, TIFF, ...).
 
 #include <cstddef>
+#include <cstdint>
 #include <filesystem>
 #include <functional>
 #include <string>
+#include <vector>
 
 #include "odibr/image.h"
 
@@ -43,6 +45,8 @@ using ImageHeaderCheck = std::function<void(const ImageHeader&)>;
 enum class SampleType { Uint8, Uint16, Float };
 // Writes values as stored (integer types: [0, 1] scaled and rounded), atomically.
 void writeImageFile(const std::filesystem::path& file, const Image& image, SampleType type);
+// The 8-bit samples writeImageFile stores for SampleType::Uint8 (OpenImageIO's conversion).
+[[nodiscard]] std::vector<std::uint8_t> uint8Samples(const Image& image);
 
 [[nodiscard]] Image srgbDecoded(const Image& encoded);
 [[nodiscard]] Image srgbEncoded(const Image& linear);

@@ -2,6 +2,8 @@
 
 #include <algorithm>
 #include <cmath>
+#include <cstdio>
+#include <cstdlib>
 
 namespace odibr {
 namespace {
@@ -48,6 +50,22 @@ YawPitchRoll mpegFromWorldFromCamera(const Mat3d& R_wc) {
     a.pitch_deg = degrees(std::atan2(-r(2, 0), c * r(0, 0) + s * r(1, 0)));
     a.roll_deg = degrees(std::atan2(s * r(0, 2) - c * r(1, 2), c * r(1, 1) - s * r(0, 1)));
     return a;
+}
+
+YawPitchRoll mpegAnglesOf(const Mat3d& R_wc) {
+    const YawPitchRoll exact = mpegFromWorldFromCamera(R_wc);
+    // Decimal rounding through text, so that the angles are the ones a file would hold.
+    const auto rounded = [](double v, int decimals) {
+        char text[64];
+        std::snprintf(text, sizeof text, "%.*f", decimals, v);
+        return std::strtod(text, nullptr);
+    };
+    for (int decimals = 0; decimals <= 17; ++decimals) {
+        const YawPitchRoll a{rounded(exact.yaw_deg, decimals), rounded(exact.pitch_deg, decimals),
+                             rounded(exact.roll_deg, decimals)};
+        if (worldFromCameraFromMpeg(a) == R_wc) return a;
+    }
+    return exact;
 }
 
 OpenCvExtrinsics toOpenCv(const Camera& camera) {

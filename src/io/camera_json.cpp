@@ -363,7 +363,7 @@ std::string cameraListText(const CameraList& list) {
     json cameras = json::array();
     for (const CameraEntry& entry : list.cameras) {
         const Camera& cam = entry.camera;
-        const YawPitchRoll a = mpegFromWorldFromCamera(cam.R_wc);
+        const YawPitchRoll a = mpegAnglesOf(cam.R_wc);
         json c;
         c["Name"] = cam.name;
         c["Position"] = {cam.C.x(), cam.C.y(), cam.C.z()};

@@ -156,6 +156,13 @@ void writeImageFile(const fs::path& file, const Image& image, SampleType type) {
     });
 }
 
+std::vector<std::uint8_t> uint8Samples(const Image& image) {
+    std::vector<std::uint8_t> samples(image.pixels.size());
+    OIIO::convert_pixel_values(OIIO::TypeDesc::FLOAT, image.pixels.data(), OIIO::TypeDesc::UINT8,
+                               samples.data(), int(samples.size()));
+    return samples;
+}
+
 Image srgbDecoded(const Image& encoded) {
     Image linear = encoded;
     std::transform(linear.pixels.begin(), linear.pixels.end(), linear.pixels.begin(),

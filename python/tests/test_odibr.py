@@ -1,0 +1,197 @@
+"""The odibr Python module against the command line and the library's own files.
+
+Run by ctest (PYTHONPATH=build/python, ODIBR_BINARY=build/odibr), or by hand:
+    PYTHONPATH=build/python /usr/bin/python3 -m pytest python/tests -q
+"""
+
+import copy
+import json
+import math
+import os
+import subprocess
+from pathlib import Path
+
+import numpy as np
+import pytest
+
+import odibr
+
+SOURCE = Path(os.environ.get("ODIBR_SOURCE_DIR", Path(__file__).resolve().parents[2]))
+SAMPLE = SOURCE / "data" / "classroom_front"
+GT_CAMERAS = SAMPLE / "gt" / "cameras.json"
+BINARY = Path(os.environ.get("ODIBR_BINARY", SOURCE / "build" / "odibr"))
+
+
+def codes(unit):
+    """8-bit codes of an integer image read as [0, 1] values."""
+    return np.rint(unit * 255.0).astype(np.uint8)
+
+
+@pytest.fixture(scope="module")
+def light_field():
+    return odibr.load_light_field(SAMPLE)
+
+
+@pytest.fixture(scope="module")
+def gt_cameras():
+    return odibr.read_cameras(GT_CAMERAS)
+
+
+@pytest.fixture(scope="module")
+def cli_render(tmp_path_factory):
+    """The folder `odibr render` writes for the sample's gt views."""
+    if not BINARY.is_file():
+        pytest.skip(f"no odibr binary at {BINARY}")
+    out = tmp_path_factory.mktemp("cli")
+    subprocess.run(
+        [str(BINARY), "render", str(SAMPLE), "--views", str(GT_CAMERAS), "--out", str(out)],
+        check=True,
+        stdout=subprocess.DEVNULL,
+    )
+    return out
+
+
+def test_render_matches_command_line(light_field, gt_cameras, cli_render):
+    renderer = odibr.Renderer(light_field, method="ray", views=gt_cameras)
+    report = json.loads((cli_render / "report.json").read_text())
+    assert renderer.radius == report["radius"]
+
+    view = gt_cameras[0]
+    rgb, depth, holes = renderer.render(view)
+    assert rgb.shape == (view.height, view.width, 3) and rgb.dtype == np.uint8
+    assert depth.shape == (view.height, view.width) and depth.dtype == np.float32
+    assert holes.shape == (view.height, view.width) and holes.dtype == np.bool_
+
+    png = codes(odibr.read_image(cli_render / f"{view.name}.png"))
+    psnr = odibr.evaluate(rgb, png)["psnr"]
+    print(f"{view.name}: PSNR {psnr:.2f} dB against the command line's PNG")
+    assert psnr >= 60.0
+    exr = odibr.read_image(cli_render / f"{view.name}_depth.exr")
+    assert np.max(np.abs(depth - exr)) <= 1e-6
+    mask = odibr.read_image(cli_render / f"{view.name}_holes.png") > 0.5
+    assert np.array_equal(holes, mask)
+
+
+def test_render_without_views_chooses_the_radius_per_camera(light_field, gt_cameras):
+    renderer = odibr.Renderer(light_field, method="warp")
+    assert renderer.radius is None
+    rgb, depth, holes = renderer.render(gt_cameras[0])
+    assert renderer.radius > 0
+    assert rgb.any() and (depth[~holes] > 0).all() and holes.mean() < 0.5
+
+
+def assert_same_cameras(back, cameras):
+    assert len(back) == len(cameras)
+    for b, c in zip(back, cameras):
+        assert b == c
+        for field in ("name", "projection", "width", "height", "fx", "fy", "cx", "cy",
+                      "distortion", "hor_range", "ver_range", "ypr", "depth_range",
+                      "color_file", "depth_file", "bit_depth_color", "bit_depth_depth",
+                      "has_invalid_depth", "depth_quantization", "depth_is_distance"):
+            assert getattr(b, field) == getattr(c, field), field
+        assert np.array_equal(b.position, c.position)
+        assert np.array_equal(b.rotation, c.rotation)
+
+
+@pytest.mark.parametrize("file", [SAMPLE / "cameras.json", GT_CAMERAS])
+def test_cameras_round_trip_exactly(tmp_path, file):
+    cameras = odibr.read_cameras(file)
+    back = odibr.read_cameras(odibr.write_cameras(tmp_path / "cameras.json", cameras))
+    assert_same_cameras(back, cameras)
+
+
+def test_edited_cameras_round_trip_exactly(tmp_path, gt_cameras):
+    perspective = copy.copy(gt_cameras[1])
+    perspective.name = "edited"
+    perspective.position = [1.25, -0.5, 1e-3]
+    perspective.ypr = [33.3, -12.1, 5.7]
+    perspective.distortion = [0.1, -0.02, 1e-4, -2e-4, 0.003]
+    perspective.depth_quantization = "linear"
+    perspective.depth_is_distance = True
+    perspective.has_invalid_depth = True
+    perspective.color_file = "edited.png"
+    erp = odibr.Camera()
+    erp.name = "erp"
+    erp.projection = "equirectangular"
+    erp.width, erp.height = 64, 32
+    erp.hor_range = (-90.0, 90.0)
+    erp.ver_range = (-45.0, 60.0)
+    erp.depth_range = (0.25, 50.0)
+    erp.depth_is_distance = True
+    cameras = [perspective, erp]
+    first = odibr.read_cameras(odibr.write_cameras(tmp_path / "a.json", cameras))
+    second = odibr.read_cameras(odibr.write_cameras(tmp_path / "b.json", first))
+    assert_same_cameras(second, first)
+    assert first[0].ypr == [33.3, -12.1, 5.7]
+    assert np.array_equal(first[0].position, [1.25, -0.5, 1e-3])
+
+
+def test_light_field_from_arrays_renders_as_the_loaded_one(light_field, gt_cameras):
+    views = light_field.views
+    from_floats = odibr.LightField.from_arrays([(v.camera, v.color, v.depth) for v in views])
+    # 8-bit sRGB codes decode as the loader decodes the PNG files.
+    from_codes = odibr.LightField.from_arrays([
+        (v.camera, codes(odibr.read_image(SAMPLE / f"{v.camera.name}_color.png")), v.depth)
+        for v in views
+    ])
+    for built in (from_floats, from_codes):
+        assert len(built) == len(light_field)
+        for a, b in zip(built.views, views):
+            assert a.camera == b.camera
+            assert np.array_equal(a.color, b.color) and np.array_equal(a.depth, b.depth)
+
+    for method in ("ray", "warp"):
+        loaded = odibr.Renderer(light_field, method=method, views=gt_cameras)
+        built = odibr.Renderer(from_codes, method=method, views=gt_cameras)
+        for expected, actual in zip(loaded.render(gt_cameras[2]), built.render(gt_cameras[2])):
+            assert np.array_equal(expected, actual), method
+
+
+def test_light_field_arrays_are_read_only_views(light_field):
+    color = light_field.views[0].color
+    assert color.shape == (256, 256, 3) and color.dtype == np.float32
+    assert not color.flags.writeable
+    with pytest.raises(ValueError):
+        color[0, 0, 0] = 1.0
+
+
+def test_evaluate(light_field):
+    rng = np.random.default_rng(7)
+    image = rng.integers(0, 256, size=(32, 48, 3), dtype=np.uint8)
+    same = odibr.evaluate(image, image.copy())
+    assert same["psnr"] >= 100.0 and same["ssim"] == pytest.approx(1.0)
+
+    # Every sample one code off: MSE 1, PSNR 20 log10(255).
+    reference = np.full((32, 48, 3), 100, np.uint8)
+    off_by_one = reference + 1
+    assert odibr.evaluate(off_by_one, reference)["psnr"] == pytest.approx(20 * math.log10(255))
+    # Ten codes off in the holes: they lower psnr, and psnr_valid leaves them out.
+    holes = np.zeros((32, 48), bool)
+    holes[:, :24] = True
+    prediction = off_by_one.copy()
+    prediction[holes] = 110
+    scores = odibr.evaluate(prediction, reference, holes=holes)
+    assert scores["psnr_valid"] == pytest.approx(20 * math.log10(255))
+    assert scores["psnr"] == pytest.approx(10 * math.log10(255**2 / ((100 + 1) / 2)))
+    # [0, 1] floats are the same codes.
+    assert odibr.evaluate(off_by_one / 255.0, reference)["psnr"] == pytest.approx(
+        20 * math.log10(255))
+
+
+def test_errors_name_the_input(tmp_path, light_field):
+    missing = tmp_path / "no_such_light_field"
+    with pytest.raises(odibr.Error, match="no_such_light_field"):
+        odibr.load_light_field(missing)
+    assert issubclass(odibr.Error, ValueError)
+    with pytest.raises(ValueError, match="no_such.json"):
+        odibr.read_cameras(tmp_path / "no_such.json")
+    with pytest.raises(odibr.Error, match="method = bogus"):
+        odibr.Renderer(light_field, method="bogus")
+    with pytest.raises(odibr.Error, match="zband"):
+        odibr.Renderer(light_field, zband=-1.0)
+    with pytest.raises(odibr.Error, match=r"views\[0\] rgb"):
+        odibr.LightField.from_arrays([(light_field.views[0].camera, np.zeros((4, 4)), None)])
+    camera = light_field.views[0].camera
+    with pytest.raises(odibr.Error, match="image size differs"):
+        odibr.LightField.from_arrays(
+            [(camera, np.zeros((8, 8, 3), np.uint8), np.ones((8, 8), np.float32))])

@@ -39,45 +39,69 @@ def gt_cameras():
 
 @pytest.fixture(scope="module")
 def cli_render(tmp_path_factory):
-    """The folder `odibr render` writes for the sample's gt views."""
+    """The folder `odibr render --method METHOD` writes for the sample's gt views."""
     if not BINARY.is_file():
         pytest.skip(f"no odibr binary at {BINARY}")
-    out = tmp_path_factory.mktemp("cli")
-    subprocess.run(
-        [str(BINARY), "render", str(SAMPLE), "--views", str(GT_CAMERAS), "--out", str(out)],
-        check=True,
-        stdout=subprocess.DEVNULL,
-    )
-    return out
+    folders = {}
+
+    def render(method):
+        if method not in folders:
+            out = tmp_path_factory.mktemp(f"cli_{method}")
+            subprocess.run([str(BINARY), "render", str(SAMPLE), "--views", str(GT_CAMERAS),
+                            "--out", str(out), "--method", method],
+                           check=True, stdout=subprocess.DEVNULL)
+            folders[method] = out
+        return folders[method]
+
+    return render
 
 
-def test_render_matches_command_line(light_field, gt_cameras, cli_render):
-    renderer = odibr.Renderer(light_field, method="ray", views=gt_cameras)
-    report = json.loads((cli_render / "report.json").read_text())
+@pytest.mark.parametrize("method", ["ray", "warp"])
+def test_render_matches_command_line(light_field, gt_cameras, cli_render, method):
+    out = cli_render(method)
+    renderer = odibr.Renderer(light_field, method=method, views=gt_cameras)
+    report = json.loads((out / "report.json").read_text())
     assert renderer.radius == report["radius"]
 
-    view = gt_cameras[0]
-    rgb, depth, holes = renderer.render(view)
-    assert rgb.shape == (view.height, view.width, 3) and rgb.dtype == np.uint8
-    assert depth.shape == (view.height, view.width) and depth.dtype == np.float32
-    assert holes.shape == (view.height, view.width) and holes.dtype == np.bool_
+    for view in gt_cameras:
+        rgb, depth, holes = renderer.render(view)
+        assert rgb.shape == (view.height, view.width, 3) and rgb.dtype == np.uint8
+        assert depth.shape == (view.height, view.width) and depth.dtype == np.float32
+        assert holes.shape == (view.height, view.width) and holes.dtype == np.bool_
+        # The arrays own the renderer's buffers.
+        assert not (rgb.flags.owndata or depth.flags.owndata or holes.flags.owndata)
 
-    png = codes(odibr.read_image(cli_render / f"{view.name}.png"))
-    psnr = odibr.evaluate(rgb, png)["psnr"]
-    print(f"{view.name}: PSNR {psnr:.2f} dB against the command line's PNG")
-    assert psnr >= 60.0
-    exr = odibr.read_image(cli_render / f"{view.name}_depth.exr")
-    assert np.max(np.abs(depth - exr)) <= 1e-6
-    mask = odibr.read_image(cli_render / f"{view.name}_holes.png") > 0.5
-    assert np.array_equal(holes, mask)
+        png = codes(odibr.read_image(out / f"{view.name}.png"))
+        psnr = odibr.evaluate(rgb, png)["psnr"]
+        print(f"{method} {view.name}: PSNR {psnr:.2f} dB against the command line's PNG")
+        assert psnr >= 60.0
+        exr = odibr.read_image(out / f"{view.name}_depth.exr")
+        assert np.max(np.abs(depth - exr)) <= 1e-6
+        mask = odibr.read_image(out / f"{view.name}_holes.png") > 0.5
+        assert np.array_equal(holes, mask)
 
 
 def test_render_without_views_chooses_the_radius_per_camera(light_field, gt_cameras):
-    renderer = odibr.Renderer(light_field, method="warp")
-    assert renderer.radius is None
-    rgb, depth, holes = renderer.render(gt_cameras[0])
-    assert renderer.radius > 0
+    near = gt_cameras[0]
+    far = copy.copy(near)
+    far.name = "far"
+    far.position = [0.0, 1.5, 0.0]
+    def radius_for(views):
+        return odibr.Renderer(light_field, method="warp", views=views).radius
+
+    per_camera = odibr.Renderer(light_field, method="warp")
+    assert per_camera.radius is None
+    rgb, depth, holes = per_camera.render(near)
+    assert per_camera.radius == radius_for([near])
     assert rgb.any() and (depth[~holes] > 0).all() and holes.mean() < 0.5
+    per_camera.render(far)
+    assert per_camera.radius == radius_for([far])
+
+    # One radius for both views: the far one needs a larger disk, and the near one renders
+    # with it too.
+    shared = odibr.Renderer(light_field, method="warp", views=[near, far])
+    assert shared.radius > radius_for([near])
+    assert not np.array_equal(shared.render(near)[0], rgb)
 
 
 def assert_same_cameras(back, cameras):
@@ -118,12 +142,11 @@ def test_edited_cameras_round_trip_exactly(tmp_path, gt_cameras):
     erp.ver_range = (-45.0, 60.0)
     erp.depth_range = (0.25, 50.0)
     erp.depth_is_distance = True
+    erp.ypr = [-135.0, 12.5, -3.0]
     cameras = [perspective, erp]
-    first = odibr.read_cameras(odibr.write_cameras(tmp_path / "a.json", cameras))
-    second = odibr.read_cameras(odibr.write_cameras(tmp_path / "b.json", first))
-    assert_same_cameras(second, first)
-    assert first[0].ypr == [33.3, -12.1, 5.7]
-    assert np.array_equal(first[0].position, [1.25, -0.5, 1e-3])
+    back = odibr.read_cameras(odibr.write_cameras(tmp_path / "cameras.json", cameras))
+    assert_same_cameras(back, cameras)
+    assert back[0].ypr == [33.3, -12.1, 5.7]
 
 
 def test_light_field_from_arrays_renders_as_the_loaded_one(light_field, gt_cameras):

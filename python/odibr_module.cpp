@@ -401,21 +401,21 @@ class PyRenderer {
         // One radius for all the views given, as `odibr render` chooses it for its views file.
         if (!views.empty()) {
             const std::vector<Camera> cameras = camerasOf(views);
-            makeFor(cameras);
+            makeFor(cameras, radiusFor(*m_light_field, cameras, m_options.blend).radius);
             m_renderer->prepare(cameras);
         } else if (m_options.blend.window.radius > 0) {
-            makeFor({});
+            makeFor({}, m_options.blend.window.radius);
         }
         m_per_view = !m_renderer;
     }
 
-    // Returns (rgb, depth, holes); called without the GIL.
+    // The view inpainted as the options say; called without the GIL.
     Film render(const Camera& view) {
         const std::lock_guard<std::mutex> lock(m_mutex);
         const auto limit = threadLimit(m_options.threads);
         if (m_per_view) {
             const double radius = radiusFor(*m_light_field, {view}, m_options.blend).radius;
-            if (!m_renderer || radius != m_radius) makeFor({view});
+            if (!m_renderer || radius != m_radius) makeFor({view}, radius);
         }
         Film film = m_renderer->render(view);
         if (m_options.inpaint == Inpaint::Depth) fillHoles(film);
@@ -423,6 +423,7 @@ class PyRenderer {
     }
 
     [[nodiscard]] std::optional<double> radius() const {
+        const std::lock_guard<std::mutex> lock(m_mutex);
         return m_renderer ? std::optional<double>(m_radius) : std::nullopt;
     }
     [[nodiscard]] RenderStats stats() const {
@@ -432,12 +433,11 @@ class PyRenderer {
     [[nodiscard]] const RenderOptions& options() const { return m_options; }
 
   private:
-    // A renderer with the radius chosen for these views (or the options' own).
-    void makeFor(const std::vector<Camera>& views) {
+    void makeFor(const std::vector<Camera>& views, double radius) {
         RenderOptions chosen = m_options;
-        m_radius = radiusFor(*m_light_field, views, m_options.blend).radius;
-        chosen.blend.window.radius = m_radius;
+        chosen.blend.window.radius = radius;
         m_renderer = makeRenderer(m_light_field, chosen, views);
+        m_radius = radius;
     }
 
     std::shared_ptr<const LightField> m_light_field;

@@ -104,6 +104,19 @@ def test_render_without_views_chooses_the_radius_per_camera(light_field, gt_came
     assert not np.array_equal(shared.render(near)[0], rgb)
 
 
+def test_inputs_and_inpainting(gt_cameras):
+    two = odibr.load_light_field(SAMPLE, inputs=["v005", "v001"])
+    assert [c.name for c in two.cameras] == ["v001", "v005"]
+    plain = odibr.Renderer(two, method="warp", views=gt_cameras, threads=1)
+    filled = odibr.Renderer(two, method="warp", views=gt_cameras, inpaint="depth")
+    _, depth, holes = plain.render(gt_cameras[0])
+    _, filled_depth, filled_holes = filled.render(gt_cameras[0])
+    # Fewer inputs leave holes; inpainting fills them and keeps the renderer's mask.
+    assert holes.any() and not (depth[holes] > 0).any()
+    assert np.array_equal(filled_holes, holes) and (filled_depth > 0).all()
+    assert np.array_equal(filled_depth[~holes], depth[~holes])
+
+
 def assert_same_cameras(back, cameras):
     assert len(back) == len(cameras)
     for b, c in zip(back, cameras):
@@ -208,6 +221,8 @@ def test_errors_name_the_input(tmp_path, light_field):
     assert issubclass(odibr.Error, ValueError)
     with pytest.raises(ValueError, match="no_such.json"):
         odibr.read_cameras(tmp_path / "no_such.json")
+    with pytest.raises(odibr.Error, match="camera = v999"):
+        odibr.load_light_field(SAMPLE, inputs=["v999"])
     with pytest.raises(odibr.Error, match="method = bogus"):
         odibr.Renderer(light_field, method="bogus")
     with pytest.raises(odibr.Error, match="zband"):

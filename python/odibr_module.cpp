@@ -534,8 +534,9 @@ void bindFilesAndMetrics(py::module_& m) {
             return file;
         },
         py::arg("path"), py::arg("cameras"), py::arg("content_name") = "",
-        "Writes cameras as an MPEG cameras.json and returns its path; read_cameras reads "
-        "back cameras equal to those read from a file.");
+        "Writes cameras as an MPEG cameras.json and returns its path. read_cameras reads "
+        "back equal cameras, rotations included when they come from MPEG angles (a file, or "
+        "ypr); a rotation set as some other matrix comes back to rounding.");
     m.def(
         "read_image",
         [](const fs::path& file) {

@@ -2,6 +2,8 @@
 
 #include <gtest/gtest.h>
 
+#include <cstdio>
+#include <cstdlib>
 #include <fstream>
 #include <nlohmann/json.hpp>
 #include <random>
@@ -115,6 +117,38 @@ TEST(CameraConventions, MpegAnglesRoundTripIncludingGimbalLock) {
     }
     const Mat3d flipped = worldFromCameraFromMpeg({10, 20, 180});
     expectNear(worldFromCameraFromMpeg(mpegFromWorldFromCamera(flipped)), flipped, 1e-12);
+}
+
+// Angles as files hold them (a few decimals) are written back as they were, so that a camera
+// file read, written and read again gives the same rotation matrices bit for bit.
+TEST(CameraConventions, WrittenAnglesReadBackIntoTheSameRotation) {
+    std::mt19937 rng(5);
+    std::uniform_int_distribution<int> decimals(0, 6);
+    std::uniform_real_distribution<double> yaw(-180, 180), pitch(-89, 89), roll(-180, 180);
+    const auto asInFile = [&](double v) {
+        char text[32];
+        std::snprintf(text, sizeof text, "%.*f", decimals(rng), v);
+        return std::strtod(text, nullptr);
+    };
+    CameraList list;
+    for (int i = 0; i < 300; ++i) {
+        const YawPitchRoll a{asInFile(yaw(rng)), asInFile(pitch(rng)), asInFile(roll(rng))};
+        CameraEntry entry;
+        entry.camera = perspective(8, 8, 8, 8, 4, 4);
+        entry.camera.name = "c" + std::to_string(i);
+        entry.camera.depth_near = 1;
+        entry.camera.depth_far = 2;
+        entry.camera.R_wc = worldFromCameraFromMpeg(a);
+        const YawPitchRoll b = mpegAnglesOf(entry.camera.R_wc);
+        EXPECT_TRUE(worldFromCameraFromMpeg(b) == entry.camera.R_wc)
+            << a.yaw_deg << " " << a.pitch_deg << " " << a.roll_deg << " → " << b.yaw_deg << " "
+            << b.pitch_deg << " " << b.roll_deg;
+        list.cameras.push_back(entry);
+    }
+    const CameraList back = parseCameraList(cameraListText(list), "angles.json");
+    ASSERT_EQ(back.cameras.size(), list.cameras.size());
+    for (std::size_t i = 0; i < list.cameras.size(); ++i)
+        EXPECT_TRUE(back.cameras[i].camera.R_wc == list.cameras[i].camera.R_wc) << i;
 }
 
 TEST(CameraConventions, OpenCvAndOpenGlRoundTrips) {

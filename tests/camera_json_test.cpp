@@ -60,12 +60,13 @@ auto fieldsOf(const CameraEntry& e) {
         e.bit_depth_depth, e.has_invalid_depth, int(e.depth_quantization), e.depth_is_distance);
 }
 
-// Every field read back equals the one written; the rotation is written as MPEG angles and
-// reads back as exactly the matrix of those angles, within 1e-15 of the original.
+// Every field read back equals the one written; the rotation is written as MPEG angles
+// (mpegAnglesOf) and reads back as exactly the matrix of those angles, within 1e-15 of the
+// original.
 void expectReadsBack(const CameraEntry& written, const CameraEntry& read) {
     EXPECT_EQ(fieldsOf(read), fieldsOf(written));
     const Mat3d& R = written.camera.R_wc;
-    EXPECT_EQ(read.camera.R_wc, worldFromCameraFromMpeg(mpegFromWorldFromCamera(R)));
+    EXPECT_EQ(read.camera.R_wc, worldFromCameraFromMpeg(mpegAnglesOf(R)));
     EXPECT_LE((read.camera.R_wc - R).cwiseAbs().maxCoeff(), 1e-15);
 }
 

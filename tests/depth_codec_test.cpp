@@ -9,9 +9,11 @@
 #include <cmath>
 #include <cstdint>
 #include <limits>
+#include <string>
 #include <vector>
 
 #include "odibr/camera_json.h"
+#include "odibr/error.h"
 #include "odibr/image.h"
 #include "odibr/image_io.h"
 #include "odibr/lightfield.h"
@@ -187,6 +189,27 @@ TEST(DepthCodec, SharedPngDepthMatchesExr) {
     EXPECT_GT(checked, 9u * 256 * 256 / 2);
     EXPECT_LE(worst_steps, tolerance);
     RecordProperty("worst_error_in_steps", std::to_string(worst_steps));
+}
+
+// An EXR header attribute that declares more bytes than the file holds is refused before
+// OpenEXR allocates them (a 40-byte file once made it allocate 1.7 GB).
+TEST(DepthCodec, ExrAttributeBeyondTheFileIsRefusedUpFront) {
+    const test::ScratchDir dir("depth-codec-exr");
+    const fs::path file = dir / "huge_attribute.exr";
+    std::string bytes("\x76\x2f\x31\x01\x02\x00\x00\x00", 8);
+    bytes += std::string("comments\0string\0", 16);
+    bytes += std::string("\xff\xff\xff\x3f", 4);  // 1 GiB of string value
+    bytes += "abc";
+    test::writeText(file, bytes);
+    try {
+        (void)readImageFile(file, "depth");
+        FAIL() << "read";
+    } catch (const Error& e) {
+        EXPECT_NE(std::string(e.what()).find("corrupt EXR (attribute comments declares"),
+                  std::string::npos)
+            << e.what();
+        EXPECT_EQ(e.file(), file.string());
+    }
 }
 
 }  // namespace

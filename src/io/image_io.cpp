@@ -88,6 +88,44 @@ void checkPngChunks(const fs::path& file, const std::string& field) {
     }
 }
 
+// OpenEXR allocates every header attribute at the size the file declares before reading it,
+// so a few bytes declaring a huge attribute cost gigabytes. The attributes of an EXR file's
+// first header are therefore checked against the bytes the file holds. Anything that does not
+// parse as such a header is left to OpenImageIO.
+void checkExrHeader(const fs::path& file, const std::string& field) {
+    std::ifstream in(file, std::ios::binary);
+    unsigned char head[8];
+    static const unsigned char kMagic[4] = {0x76, 0x2f, 0x31, 0x01};
+    if (!in.read(reinterpret_cast<char*>(head), 8) || std::memcmp(head, kMagic, 4) != 0) return;
+    std::error_code ec;
+    const auto file_size = fs::file_size(file, ec);
+    if (ec) return;
+    const auto readName = [&](std::string& name) {
+        name.clear();
+        for (char c; in.get(c);) {
+            if (c == '\0') return true;
+            if (name.size() >= 255) return false;
+            name += c;
+        }
+        return false;
+    };
+    std::string name, type;
+    while (readName(name) && !name.empty() && readName(type)) {
+        unsigned char b[4];
+        if (!in.read(reinterpret_cast<char*>(b), 4)) return;
+        const std::uint32_t size = std::uint32_t(b[0]) | std::uint32_t(b[1]) << 8 |
+                                   std::uint32_t(b[2]) << 16 | std::uint32_t(b[3]) << 24;
+        const auto here = in.tellg();
+        if (here < 0) return;
+        if (size > file_size - std::uintmax_t(here)) {
+            throw Error(file.string(), field, "",
+                        "corrupt EXR (attribute " + name + " declares " + std::to_string(size) +
+                            " bytes past the end of the file)");
+        }
+        in.seekg(std::streamoff(size), std::ios::cur);
+    }
+}
+
 }  // namespace
 
 StoredImage readImageFile(const fs::path& file, const std::string& field,
@@ -99,6 +137,7 @@ StoredImage readImageFile(const fs::path& file, const std::string& field,
     }
     if (fs::file_size(file, ec) == 0) throw Error(file.string(), field, "", "empty file");
     checkPngChunks(file, field);
+    checkExrHeader(file, field);
     auto input = OIIO::ImageInput::open(file.string());
     if (!input) {
         throw Error(file.string(), field, "", "cannot read image: " + firstLine(OIIO::geterror()));

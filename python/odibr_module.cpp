@@ -124,12 +124,6 @@ bool sameEntry(const CameraEntry& a, const CameraEntry& b) {
            a.depth_is_distance == b.depth_is_distance;
 }
 
-std::vector<Camera> camerasOf(const std::vector<CameraEntry>& entries) {
-    std::vector<Camera> cameras;
-    for (const CameraEntry& entry : entries) cameras.push_back(entry.camera);
-    return cameras;
-}
-
 void bindCamera(py::module_& m) {
     using Pair = std::pair<double, double>;
     py::class_<CameraEntry>(m, "Camera",
@@ -393,11 +387,7 @@ class PyRenderer {
         : m_light_field(handle.light_field), m_options(options) {
         validate(m_options);
         const auto limit = threadLimit(m_options.threads);
-        if (m_options.fix_edges) {
-            auto fixed = std::make_shared<LightField>(*m_light_field);
-            fixDepthEdges(*fixed);
-            m_light_field = std::move(fixed);
-        }
+        m_light_field = inputsFor(std::move(m_light_field), m_options);
         // One radius for all the views given, as `odibr render` chooses it for its views file.
         if (!views.empty()) {
             const std::vector<Camera> cameras = camerasOf(views);

@@ -38,6 +38,8 @@ constexpr int kMaxResolution = 1 << 16;
 constexpr std::uintmax_t kMaxCameraFileBytes = std::uintmax_t(256) << 20;
 
 [[nodiscard]] CameraList readCameraList(const std::filesystem::path& file);
+// The cameras of entries, in order.
+[[nodiscard]] std::vector<Camera> camerasOf(const std::vector<CameraEntry>& entries);
 [[nodiscard]] CameraList parseCameraList(const std::string& text, const std::string& file);
 void writeCameraList(const std::filesystem::path& file, const CameraList& list);
 [[nodiscard]] std::string cameraListText(const CameraList& list);

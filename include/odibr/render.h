@@ -82,6 +82,12 @@ void validate(const RenderOptions& options);
                                                      const RenderOptions& options,
                                                      const std::vector<Camera>& views);
 
+// The light field a render uses: `light_field` itself, or, when the options fix depth edges, a
+// copy with them fixed (`stats`, when given, receives what fixing did).
+[[nodiscard]] std::shared_ptr<const LightField> inputsFor(
+    std::shared_ptr<const LightField> light_field, const RenderOptions& options,
+    std::optional<EdgeFixStats>* stats = nullptr);
+
 struct ViewReport {
     std::string name;
     double seconds = 0;  // rendering

@@ -54,7 +54,6 @@ std::vector<CameraEntry> selectViews(const std::string& file, CameraList list,
 
 int runRender(const RenderArgs& args) {
     installInterruptHandlers();
-    const auto threads = limitThreads(args.threads);
     RenderOptions options;
     options.method = parseMethod(args.method);
     options.max_memory_bytes = parseMemorySize(args.max_memory);

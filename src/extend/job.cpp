@@ -92,10 +92,7 @@ ExtendJob planJob(const ExtendOptions& options, const LightField& inputs) {
     if (window.radius > 0) {
         job.radius.radius = window.radius;
     } else {
-        std::vector<Camera> views;
-        views.reserve(job.cameras.size());
-        for (const CameraEntry& e : job.cameras) views.push_back(e.camera);
-        job.radius = chooseAutoRadius(input_cameras, views, window.falloff);
+        job.radius = chooseAutoRadius(input_cameras, camerasOf(job.cameras), window.falloff);
     }
 
     CameraList input_list;

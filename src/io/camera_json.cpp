@@ -344,6 +344,13 @@ CameraList parseCameraList(const std::string& text, const std::string& file) {
     return list;
 }
 
+std::vector<Camera> camerasOf(const std::vector<CameraEntry>& entries) {
+    std::vector<Camera> cameras;
+    cameras.reserve(entries.size());
+    for (const CameraEntry& entry : entries) cameras.push_back(entry.camera);
+    return cameras;
+}
+
 CameraList readCameraList(const fs::path& file) {
     std::error_code ec;
     if (!fs::is_regular_file(file, ec)) {

@@ -32,6 +32,8 @@ std::unique_ptr<tbb::global_control> threadLimit(int threads) {
                                                  std::size_t(threads));
 }
 
+nlohmann::json reportObject(const RenderReport& report);
+
 void require(bool ok, const std::string& field, const std::string& value,
              const std::string& reason) {
     if (!ok) throw Error("", field, value, reason);
@@ -76,7 +78,7 @@ void validate(const RenderOptions& o) {
     require(o.edge_samples_per_axis >= 1 && o.edge_samples_per_axis <= 8, "edge_samples_per_axis",
             std::to_string(o.edge_samples_per_axis), "expected 1 to 8");
     require(o.tile_size >= 1, "tile_size", std::to_string(o.tile_size), "expected >= 1");
-    require(o.threads >= 0, "threads", std::to_string(o.threads), "expected >= 0 (0 = all cores)");
+    require(o.threads >= 0, "threads", std::to_string(o.threads), "expected 0 (all cores) or more");
     require(o.surfels.edge_threshold > 0 && std::isfinite(o.surfels.edge_threshold),
             "surfels.edge_threshold", std::to_string(o.surfels.edge_threshold),
             "expected a finite number > 0");
@@ -147,6 +149,16 @@ void renderInto(RenderReport& report, std::shared_ptr<const LightField> light_fi
 
 }  // namespace
 
+std::shared_ptr<const LightField> inputsFor(std::shared_ptr<const LightField> light_field,
+                                            const RenderOptions& options,
+                                            std::optional<EdgeFixStats>* stats) {
+    if (!options.fix_edges) return light_field;
+    auto fixed = std::make_shared<LightField>(*light_field);
+    const EdgeFixStats fixing = fixDepthEdges(*fixed);
+    if (stats) *stats = fixing;
+    return fixed;
+}
+
 RenderReport renderViews(std::shared_ptr<const LightField> light_field,
                          const std::vector<Camera>& views, const RenderOptions& options,
                          const ViewSink& sink) {
@@ -155,11 +167,7 @@ RenderReport renderViews(std::shared_ptr<const LightField> light_field,
     const auto limit = threadLimit(options.threads);
     const auto start = std::chrono::steady_clock::now();
     RenderReport report;
-    if (options.fix_edges) {
-        auto fixed = std::make_shared<LightField>(*light_field);
-        report.edge_fix = fixDepthEdges(*fixed);
-        light_field = std::move(fixed);
-    }
+    light_field = inputsFor(std::move(light_field), options, &report.edge_fix);
     renderInto(report, std::move(light_field), views, options, start, {}, sink);
     return report;
 }
@@ -176,8 +184,7 @@ RenderReport renderToFolder(const FolderRender& request, const RenderOptions& op
     auto light_field =
         std::make_shared<LightField>(loadLightField(request.light_field, request.inputs));
     if (options.fix_edges) report.edge_fix = fixDepthEdges(*light_field);
-    std::vector<Camera> views;
-    for (const CameraEntry& entry : request.views) views.push_back(entry.camera);
+    const std::vector<Camera> views = camerasOf(request.views);
 
     CameraList written;
     written.content_name = "odibr render of " + light_field->content_name;
@@ -205,13 +212,19 @@ RenderReport renderToFolder(const FolderRender& request, const RenderOptions& op
     };
     renderInto(report, std::move(light_field), views, options, start, on_setup, write);
     writeCameraList(request.out / "cameras.json", written);
-    nlohmann::json json = nlohmann::json::parse(reportJson(report));
+    nlohmann::json json = reportObject(report);
     if (request.disk_pattern) json["debug"] = {"disk-pattern"};
     writeTextAtomically(request.out / "report.json", json.dump(1) + "\n");
     return report;
 }
 
 std::string reportJson(const RenderReport& report) {
+    return reportObject(report).dump(1);
+}
+
+namespace {
+
+nlohmann::json reportObject(const RenderReport& report) {
     const RenderOptions& o = report.options;
     nlohmann::json views = nlohmann::json::array();
     for (const ViewReport& v : report.views) {
@@ -245,8 +258,10 @@ std::string reportJson(const RenderReport& report) {
             {"build_seconds", s.build_seconds},
             {"active_cameras_per_ray", s.rays ? double(s.camera_rays) / double(s.rays) : 0.0}};
     }
-    return json.dump(1);
+    return json;
 }
+
+}  // namespace
 
 std::vector<CameraEntry> cubemapFacesOf(const std::vector<CameraEntry>& views) {
     std::vector<CameraEntry> faces;

@@ -15,6 +15,8 @@ struct Film {
     Image depth;   // planar depth (distance for equirectangular views); 0 in holes
     Image weight;  // sum of blending weights
     std::vector<std::uint8_t> holes;  // 1 where nothing was kept
+    // The inputs' View::flag blended like colour; empty when no input carries one.
+    Image flag;
 
     Film() = default;
     Film(int width, int height)

@@ -18,6 +18,9 @@ struct View {
     CameraEntry entry;
     Image color;  // linear RGB, 3 channels
     Image depth;  // 1 channel, 0 = invalid
+    // Optional, 1 channel in [0, 1]: the share of each pixel's colour that is view-dependent
+    // (view_dependent.h); the renderers blend it into Film::flag. Empty: none.
+    Image flag;
     std::size_t invalid_depth = 0;
 
     [[nodiscard]] const Camera& camera() const { return entry.camera; }

@@ -23,6 +23,7 @@
 #include "odibr/lightfield.h"
 #include "odibr/preprocess.h"
 #include "odibr/renderer.h"
+#include "odibr/view_dependent.h"
 
 namespace odibr {
 
@@ -39,6 +40,15 @@ enum class Method { Ray, Warp };
 enum class Rounding { Nearest, Four, Hybrid };
 [[nodiscard]] const char* roundingName(Rounding rounding);
 [[nodiscard]] std::optional<Rounding> roundingFromName(const std::string& name);
+
+// Whether a render models view-dependent surfaces with a parallax layer (view_dependent.h):
+//   auto: every input is screened cheaply and those where screening finds view-dependent
+//         pixels are analysed; a light field with none renders exactly as with off;
+//   on:   every input is analysed;
+//   off:  the inputs render as recorded.
+enum class ViewDependent { Auto, On, Off };
+[[nodiscard]] const char* viewDependentName(ViewDependent mode);
+[[nodiscard]] std::optional<ViewDependent> viewDependentFromName(const std::string& name);
 
 struct SurfelSettings {
     // Neighbours whose depths differ by more than this fraction lie on different surfaces.
@@ -65,7 +75,34 @@ struct RenderOptions {
     bool fix_edges = false;  // recolour input pixels across depth edges first (the pipeline's)
     std::size_t max_memory_bytes = 0;  // surfel-scene budget; 0 = defaultMemoryBudget()
     int threads = 0;                   // worker threads; 0 = all cores
+    ViewDependent view_dependent = ViewDependent::Auto;
+    // The analysis to use, as `odibr analyze` wrote it; empty: analysed as view_dependent says.
+    std::filesystem::path layers;
+    // Analyses are cached here, keyed by the inputs' content and the analysis settings, for
+    // the next render or extension job; empty: defaultLayerCache(), which may be empty too
+    // (no caching).
+    std::filesystem::path layer_cache;
+    AnalysisSettings analysis;
 };
+
+// $ODIBR_CACHE_DIR, else $XDG_CACHE_HOME/odibr, else $HOME/.cache/odibr; empty without any.
+[[nodiscard]] std::filesystem::path defaultLayerCache();
+
+// What the view-dependent step of a render did.
+struct ViewDependentReport {
+    ViewDependent mode = ViewDependent::Auto;
+    std::string source;  // "off", "analysis", "cache" or "layers" (a folder given)
+    double screening_seconds = 0, analysis_seconds = 0;
+    std::vector<int> screened;    // inputs screened
+    std::vector<int> analysed;    // inputs analysed in full
+    std::vector<double> flagged;  // per input, the flagged share of its pixels
+};
+
+// The parallax layers a render with these options uses, one per input (all empty when nothing
+// is flagged or the options turn the layer off).
+[[nodiscard]] std::vector<ParallaxLayer> parallaxLayersFor(const LightField& light_field,
+                                                           const RenderOptions& options,
+                                                           ViewDependentReport* report = nullptr);
 
 // Throws odibr::Error naming the field ("zband", "window.radius", ...) of a value out of range.
 void validate(const RenderOptions& options);
@@ -81,6 +118,12 @@ void validate(const RenderOptions& options);
 [[nodiscard]] std::unique_ptr<Renderer> makeRenderer(std::shared_ptr<const LightField> light_field,
                                                      const RenderOptions& options,
                                                      const std::vector<Camera>& views);
+// The same with the parallax layers given (parallaxLayersFor): two layers where some input has
+// flagged pixels, else the plain renderer.
+[[nodiscard]] std::unique_ptr<Renderer> makeRenderer(std::shared_ptr<const LightField> light_field,
+                                                     const RenderOptions& options,
+                                                     const std::vector<Camera>& views,
+                                                     const std::vector<ParallaxLayer>& layers);
 
 // The light field a render uses: `light_field` itself, or, when the options fix depth edges, a
 // copy with them fixed (`stats`, when given, receives what fixing did).
@@ -93,6 +136,9 @@ struct ViewReport {
     double seconds = 0;  // rendering
     double hole_fraction = 0;
     std::size_t filled_pixels = 0;  // by inpainting
+    // The share of pixels whose blended view-dependent flag is at least one half; absent
+    // without a parallax layer.
+    std::optional<double> flagged_fraction;
 };
 
 struct RenderReport {
@@ -105,6 +151,7 @@ struct RenderReport {
     std::optional<EdgeFixStats> edge_fix;
     std::vector<ViewReport> views;
     std::optional<RenderStats> ray;  // the ray renderer's statistics
+    ViewDependentReport view_dependent;
 };
 
 // Receives each view as it is rendered (inpainted as the options say; the hole mask stays the

@@ -3,6 +3,7 @@
 // makeRenderer (render.h).
 
 #include <cstddef>
+#include <cstdint>
 #include <vector>
 
 #include "odibr/blend.h"
@@ -25,6 +26,13 @@ class Renderer {
   public:
     virtual ~Renderer() = default;
     [[nodiscard]] virtual Film render(const Camera& view) const = 0;
+    // The pixels where `mask` (one entry per pixel, row-major) is non-zero; the others may be
+    // left holes. A renderer that cannot skip pixels renders them all.
+    [[nodiscard]] virtual Film renderPixels(const Camera& view,
+                                            const std::vector<std::uint8_t>& mask) const {
+        (void)mask;
+        return render(view);
+    }
     // Gets ready for these views ahead of rendering them (the ray renderer builds their surfel
     // scenes when they fit in its memory budget together). Throws odibr::Error, naming the
     // bytes needed, when some view alone cannot be rendered within the budget.

@@ -28,6 +28,7 @@ struct RenderArgs {
     std::string inpaint = "none", debug;
     bool fix_edges = false;
     bool cubemap = false;
+    std::string view_dependent = "auto", layers;
 };
 
 // --debug NAME,...: the diagnostic images to write beside each view; true for disk-pattern.
@@ -65,6 +66,8 @@ int runRender(const RenderArgs& args) {
     options.edge_samples_per_axis = args.edge_samples;
     options.fix_edges = args.fix_edges;
     options.threads = args.threads;
+    options.view_dependent = parseViewDependent(args.view_dependent);
+    options.layers = args.layers;
     validate(options);
 
     FolderRender request;
@@ -130,6 +133,11 @@ Subcommand addRender(CLI::App& app) {
                     "Diagnostic images per view: disk-pattern (<Name>_disks.png)");
     sub->add_option("--threads", args->threads, "Worker threads (0 = all cores)")
         ->capture_default_str();
+    sub->add_option("--view-dependent", args->view_dependent,
+                    "Parallax layer for mirrors, glass, water: auto (screened inputs) | on | off")
+        ->capture_default_str();
+    sub->add_option("--layers", args->layers,
+                    "Use the view-dependent analysis in this folder (odibr analyze --out)");
     return {sub, [args]() { return runRender(*args); }};
 }
 

@@ -21,5 +21,6 @@ Subcommand addLattice(CLI::App& app);
 Subcommand addCoverage(CLI::App& app);
 Subcommand addExtend(CLI::App& app);
 Subcommand addPlay(CLI::App& app);
+Subcommand addAnalyze(CLI::App& app);
 
 }  // namespace odibr::cli

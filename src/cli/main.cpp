@@ -36,7 +36,8 @@ int main(int argc, char** argv) {
     const std::vector<odibr::cli::Subcommand> subcommands = {
         odibr::cli::addInfo(app),     odibr::cli::addRender(app), odibr::cli::addEval(app),
         odibr::cli::addRig(app),      odibr::cli::addSynth(app),  odibr::cli::addLattice(app),
-        odibr::cli::addCoverage(app), odibr::cli::addExtend(app), odibr::cli::addPlay(app)};
+        odibr::cli::addCoverage(app), odibr::cli::addExtend(app), odibr::cli::addPlay(app),
+        odibr::cli::addAnalyze(app)};
     try {
         app.parse(argc, argv);
     } catch (const CLI::ParseError& e) {

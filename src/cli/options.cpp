@@ -55,6 +55,11 @@ Inpaint parseInpaint(const std::string& text) {
     return parsed(inpaintFromName(text), "--inpaint", text, "expected none or depth");
 }
 
+ViewDependent parseViewDependent(const std::string& text) {
+    return parsed(viewDependentFromName(text), "--view-dependent", text,
+                  "expected auto, on or off");
+}
+
 std::size_t parseMemorySize(const std::string& text) {
     if (text.empty()) return 0;
     std::size_t used = 0;

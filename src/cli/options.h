@@ -33,6 +33,8 @@ namespace odibr::cli {
 [[nodiscard]] Falloff parseFalloff(const std::string& text);    // --falloff gaussian | linear
 [[nodiscard]] Rounding parseRounding(const std::string& text);  // --rounding hybrid | ...
 [[nodiscard]] Inpaint parseInpaint(const std::string& text);    // --inpaint none | depth
+// --view-dependent auto | on | off
+[[nodiscard]] ViewDependent parseViewDependent(const std::string& text);
 
 // A --max-memory value: "512M", "8G", "1.5G" (binary units) or plain bytes; "" is 0 (the
 // default budget).

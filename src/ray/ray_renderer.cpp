@@ -62,6 +62,18 @@ void catmullRom(double t, double* w) {
     w[3] = 0.5 * (t3 - t2);
 }
 
+// Bilinear sample of a one-channel image at a continuous pixel position, clamped to its
+// borders.
+float bilinearClamped(const Image& image, const Vec2d& px) {
+    const double fx = std::clamp(px.x() - 0.5, 0.0, double(image.width - 1));
+    const double fy = std::clamp(px.y() - 0.5, 0.0, double(image.height - 1));
+    const int x0 = int(fx), y0 = int(fy);
+    const int x1 = std::min(x0 + 1, image.width - 1), y1 = std::min(y0 + 1, image.height - 1);
+    const double ax = fx - x0, ay = fy - y0;
+    return float((1 - ay) * ((1 - ax) * image.at(x0, y0) + ax * image.at(x1, y0)) +
+                 ay * ((1 - ax) * image.at(x0, y1) + ax * image.at(x1, y1)));
+}
+
 struct SurfaceSample {
     float rgb[3];
     double depth;      // the view's depth-map value, interpolated in inverse depth
@@ -207,6 +219,7 @@ struct RayRenderer::Impl {
     std::vector<int> name_rank;
     mutable SceneCache cache;
     mutable std::atomic<std::size_t> rays{0}, camera_rays{0};
+    bool has_flags = false;  // some input carries View::flag
 
     Impl(std::shared_ptr<const LightField> lf, const RaySettings& s)
         : owner(std::move(lf)),
@@ -226,7 +239,11 @@ struct RayRenderer::Impl {
                          [&](int a, int b) { return cameras[a].name < cameras[b].name; });
         name_rank.resize(cameras.size());
         for (std::size_t r = 0; r < by_name.size(); ++r) name_rank[by_name[r]] = int(r);
+        for (const View& v : light_field.views) has_flags = has_flags || !v.flag.empty();
     }
+
+    // The film of a view, of only the pixels `mask` marks when it is given.
+    Film render(const Camera& view, const std::vector<std::uint8_t>* mask) const;
 
     // Everything one view's tiles share.
     struct ViewContext {
@@ -356,7 +373,8 @@ struct RayRenderer::Impl {
     // a neighbour's disc or a tangent disc on a curved surface would be off). The hit's t is
     // updated;
     // the returned colour confidence is in [0, 1] (see sampleOnSurface).
-    float sampleHit(const ViewContext& ctx, CameraHit& hit, const Vec3d& d, float* rgb) const {
+    float sampleHit(const ViewContext& ctx, CameraHit& hit, const Vec3d& d, float* rgb,
+                    float* flag) const {
         const int c = ctx.candidates[hit.slot];
         const View& input = light_field.views[c];
         const Camera& cam = cameras[c];
@@ -369,6 +387,10 @@ struct RayRenderer::Impl {
         // pixel centres, within 1e-4 on curved surfaces).
         SurfaceSample sample;
         const auto px = cam.projectCamera(o + double(hit.t) * dir);
+        if (!input.flag.empty()) {
+            *flag = px ? bilinearClamped(input.flag, *px)
+                       : input.flag.pixels[surfels.pixel(hit.surfel)];
+        }
         if (px && sampleOnSurface(input, surfels, hit.surfel, *px, settings.surfels.edge_threshold,
                                   sample)) {
             std::copy(sample.rgb, sample.rgb + 3, rgb);
@@ -407,47 +429,66 @@ RayRenderer::RayRenderer(std::shared_ptr<const LightField> light_field, RaySetti
 RayRenderer::~RayRenderer() = default;
 
 Film RayRenderer::render(const Camera& view) const {
-    const Impl& impl = *m_impl;
-    const Impl::ViewContext ctx = impl.begin(view);
+    return m_impl->render(view, nullptr);
+}
+
+Film RayRenderer::renderPixels(const Camera& view, const std::vector<std::uint8_t>& mask) const {
+    if (mask.size() != std::size_t(view.width) * view.height) {
+        throw Error("", "mask", std::to_string(mask.size()),
+                    "expected one entry per pixel of view '" + view.name + "'");
+    }
+    return m_impl->render(view, &mask);
+}
+
+Film RayRenderer::Impl::render(const Camera& view, const std::vector<std::uint8_t>* mask) const {
+    const Impl& impl = *this;
+    const ViewContext ctx = impl.begin(view);
     Film film(view.width, view.height);
+    if (has_flags) film.flag = Image(view.width, view.height, 1);
     const bool planar = view.projection == Projection::Perspective;
     const Vec3d view_axis = view.axis();
+    const auto wanted = [&](int x, int y) {
+        return !mask || (*mask)[std::size_t(y) * view.width + x];
+    };
 
-    // Blended colour, depth and weight of the ray through a continuous pixel position;
+    // Blended colour, flag, depth and weight of the ray through a continuous pixel position;
     // false for a miss.
     const auto shade = [&](const std::vector<int>& slots, TraceCounts& counts, const Vec2d& px,
-                           double pixel_angle, double* rgb_out, double* depth_out,
+                           double pixel_angle, double* rgb_out, double* flag_out, double* depth_out,
                            double* weight_out, bool own_hits = false) {
         thread_local std::vector<CameraHit> hits;
         Vec3d d;
         impl.traceRay(ctx, slots, px, d, hits, counts, own_hits);
         if (hits.empty()) return false;
-        double sum[3] = {0, 0, 0}, t_sum = 0, w_sum = 0, colour_sum = 0;
+        double sum[3] = {0, 0, 0}, flag_sum = 0, t_sum = 0, w_sum = 0, colour_sum = 0;
         for (CameraHit& h : hits) {
-            float rgb[3];
-            const float confidence = impl.sampleHit(ctx, h, d, rgb);
+            float rgb[3], flag = 0;
+            const float confidence = impl.sampleHit(ctx, h, d, rgb, &flag);
             const SampleWeights w = impl.weightsOf(ctx, h, d, pixel_angle, confidence);
             for (int k = 0; k < 3; ++k) sum[k] += w.colour * rgb[k];
+            flag_sum += w.colour * flag;
             colour_sum += w.colour;
             t_sum += w.depth * h.t;
             w_sum += w.depth;
         }
         for (int k = 0; k < 3; ++k) rgb_out[k] = sum[k] / colour_sum;
+        *flag_out = flag_sum / colour_sum;
         *depth_out = (t_sum / w_sum) * (planar ? d.dot(view_axis) : 1.0);
         *weight_out = w_sum;
         return true;
     };
 
-    // Pass 1: the ray through each pixel centre gives colour, depth and weight.
+    // Pass 1: the ray through each pixel centre gives colour, flag, depth and weight.
     impl.forEachPixel(ctx, [&](int x, int y, const std::vector<int>& slots, TraceCounts& counts) {
         const std::size_t p = std::size_t(y) * view.width + x;
-        double rgb[3], depth, weight;
-        if (!shade(slots, counts, {x + 0.5, y + 0.5}, pixelAngle(view, x, y), rgb, &depth,
-                   &weight)) {
+        double rgb[3], flag, depth, weight;
+        if (!wanted(x, y) || !shade(slots, counts, {x + 0.5, y + 0.5}, pixelAngle(view, x, y), rgb,
+                                    &flag, &depth, &weight)) {
             film.holes[p] = 1;
             return;
         }
         for (int k = 0; k < 3; ++k) film.rgb.pixels[3 * p + k] = float(rgb[k]);
+        if (has_flags) film.flag.pixels[p] = float(flag);
         film.depth.pixels[p] = float(depth);
         film.weight.pixels[p] = float(weight);
     });
@@ -464,11 +505,11 @@ Film RayRenderer::render(const Camera& view) const {
     impl.forEachPixel(ctx, [&](int x, int y, const std::vector<int>& slots, TraceCounts& counts) {
         if (centre_depth.at(x, y) == 0 || !touchesDepthEdge(centre_depth, x, y, threshold)) return;
         const double angle = pixelAngle(view, x, y);
-        double sum[3] = {0, 0, 0}, rgb[3], depth, weight;
+        double sum[3] = {0, 0, 0}, rgb[3], flag, depth, weight;
         int samples = 0;
         for (int j = 0; j < n; ++j) {
             for (int i = 0; i < n; ++i) {
-                if (!shade(slots, counts, {x + (i + 0.5) / n, y + (j + 0.5) / n}, angle, rgb,
+                if (!shade(slots, counts, {x + (i + 0.5) / n, y + (j + 0.5) / n}, angle, rgb, &flag,
                            &depth, &weight, true))
                     continue;
                 for (int k = 0; k < 3; ++k) sum[k] += rgb[k];

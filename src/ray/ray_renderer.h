@@ -9,6 +9,7 @@
 // lazily, only for cameras a requested view can activate, and kept under a memory budget.
 
 #include <cstddef>
+#include <cstdint>
 #include <memory>
 #include <vector>
 
@@ -37,6 +38,8 @@ class RayRenderer final : public Renderer {
     ~RayRenderer() override;
 
     [[nodiscard]] Film render(const Camera& view) const override;
+    [[nodiscard]] Film renderPixels(const Camera& view,
+                                    const std::vector<std::uint8_t>& mask) const override;
     // Builds the scenes that these views can activate, ahead of rendering them, when they fit
     // in the memory budget together. Throws odibr::Error, naming the bytes needed, when some
     // view alone needs more than the budget.

@@ -2,6 +2,7 @@
 
 #include <tbb/global_control.h>
 
+#include <algorithm>
 #include <chrono>
 #include <cmath>
 #include <nlohmann/json.hpp>
@@ -13,6 +14,7 @@
 #include "odibr/image_io.h"
 #include "odibr/interrupt.h"
 #include "ray/ray_renderer.h"
+#include "render/layered_renderer.h"
 #include "warp/forward_warper.h"
 
 namespace odibr {
@@ -33,6 +35,13 @@ std::unique_ptr<tbb::global_control> threadLimit(int threads) {
 }
 
 nlohmann::json reportObject(const RenderReport& report);
+
+double flaggedFraction(const Film& film) {
+    if (film.flag.empty()) return 0;
+    const auto flagged = std::count_if(film.flag.pixels.begin(), film.flag.pixels.end(),
+                                       [](float f) { return f >= 0.5f; });
+    return double(flagged) / double(film.flag.pixelCount());
+}
 
 void require(bool ok, const std::string& field, const std::string& value,
              const std::string& reason) {
@@ -61,6 +70,25 @@ const char* roundingName(Rounding rounding) {
             return "hybrid";
     }
     return "?";
+}
+
+const char* viewDependentName(ViewDependent mode) {
+    switch (mode) {
+        case ViewDependent::Auto:
+            return "auto";
+        case ViewDependent::On:
+            return "on";
+        case ViewDependent::Off:
+            return "off";
+    }
+    return "?";
+}
+
+std::optional<ViewDependent> viewDependentFromName(const std::string& name) {
+    if (name == "auto") return ViewDependent::Auto;
+    if (name == "on") return ViewDependent::On;
+    if (name == "off") return ViewDependent::Off;
+    return std::nullopt;
 }
 
 std::optional<Rounding> roundingFromName(const std::string& name) {
@@ -98,18 +126,44 @@ RadiusChoice radiusFor(const LightField& light_field, const std::vector<Camera>&
     return chooseAutoRadius(light_field.cameras(), views, blend.window.falloff);
 }
 
-std::unique_ptr<Renderer> makeRenderer(std::shared_ptr<const LightField> light_field,
-                                       const RenderOptions& options,
-                                       const std::vector<Camera>& views) {
-    validate(options);
-    require(light_field != nullptr, "light_field", "null", "no light field to render from");
-    const double radius = radiusFor(*light_field, views, options.blend).radius;
+namespace {
+
+// One layer's renderer of the options' method at a chosen radius.
+std::unique_ptr<Renderer> plainRenderer(std::shared_ptr<const LightField> light_field,
+                                        const RenderOptions& options, double radius) {
     if (options.method == Method::Warp) {
         BlendSettings blend = options.blend;
         blend.window.radius = radius;
         return std::make_unique<ForwardWarper>(std::move(light_field), blend, options.rounding);
     }
     return std::make_unique<RayRenderer>(std::move(light_field), raySettingsOf(options, radius));
+}
+
+}  // namespace
+
+std::unique_ptr<Renderer> makeRenderer(std::shared_ptr<const LightField> light_field,
+                                       const RenderOptions& options,
+                                       const std::vector<Camera>& views) {
+    validate(options);
+    require(light_field != nullptr, "light_field", "null", "no light field to render from");
+    const std::vector<ParallaxLayer> layers = parallaxLayersFor(*light_field, options);
+    return makeRenderer(std::move(light_field), options, views, layers);
+}
+
+std::unique_ptr<Renderer> makeRenderer(std::shared_ptr<const LightField> light_field,
+                                       const RenderOptions& options,
+                                       const std::vector<Camera>& views,
+                                       const std::vector<ParallaxLayer>& layers) {
+    validate(options);
+    require(light_field != nullptr, "light_field", "null", "no light field to render from");
+    const double radius = radiusFor(*light_field, views, options.blend).radius;
+    const bool flagged = std::any_of(layers.begin(), layers.end(),
+                                     [](const ParallaxLayer& l) { return !l.empty(); });
+    if (!flagged) return plainRenderer(std::move(light_field), options, radius);
+    auto geometric = std::make_shared<const LightField>(withFlags(*light_field, layers));
+    auto parallax = std::make_shared<const LightField>(parallaxLightField(*light_field, layers));
+    return std::make_unique<LayeredRenderer>(plainRenderer(std::move(geometric), options, radius),
+                                             plainRenderer(std::move(parallax), options, radius));
 }
 
 namespace {
@@ -127,7 +181,12 @@ void renderInto(RenderReport& report, std::shared_ptr<const LightField> light_fi
     report.radius_auto = !(options.blend.window.radius > 0);
     RenderOptions chosen = options;
     chosen.blend.window.radius = report.radius.radius;
-    const std::unique_ptr<Renderer> renderer = makeRenderer(std::move(light_field), chosen, views);
+    const std::vector<ParallaxLayer> layers =
+        parallaxLayersFor(*light_field, options, &report.view_dependent);
+    const bool layered = std::any_of(layers.begin(), layers.end(),
+                                     [](const ParallaxLayer& l) { return !l.empty(); });
+    const std::unique_ptr<Renderer> renderer =
+        makeRenderer(std::move(light_field), chosen, views, layers);
     renderer->prepare(views);
     report.setup_seconds = secondsSince(start);
     if (on_setup) on_setup(report);
@@ -141,6 +200,7 @@ void renderInto(RenderReport& report, std::shared_ptr<const LightField> light_fi
         // Filling leaves the hole mask as rendered, so holes and psnr_valid stay the renderer's.
         view.filled_pixels = options.inpaint == Inpaint::Depth ? fillHoles(film) : 0;
         view.hole_fraction = film.holeFraction();
+        if (layered) view.flagged_fraction = flaggedFraction(film);
         if (sink) sink(i, views[i], film, view);
         report.views.push_back(view);
     }
@@ -231,6 +291,7 @@ nlohmann::json reportObject(const RenderReport& report) {
         views.push_back(
             {{"name", v.name}, {"seconds", v.seconds}, {"hole_fraction", v.hole_fraction}});
         if (o.inpaint != Inpaint::None) views.back()["filled_pixels"] = v.filled_pixels;
+        if (v.flagged_fraction) views.back()["flagged_fraction"] = *v.flagged_fraction;
     }
     nlohmann::json json = {{"method", methodName(report.method)},
                            {"setup_seconds", report.setup_seconds},
@@ -249,6 +310,14 @@ nlohmann::json reportObject(const RenderReport& report) {
                             {"foreground_fixed", report.edge_fix->foreground_fixed},
                             {"background_fixed", report.edge_fix->background_fixed}};
     }
+    const ViewDependentReport& vd = report.view_dependent;
+    json["view_dependent"] = {{"mode", viewDependentName(vd.mode)},
+                              {"source", vd.source},
+                              {"screening_seconds", vd.screening_seconds},
+                              {"analysis_seconds", vd.analysis_seconds},
+                              {"screened_inputs", vd.screened.size()},
+                              {"analysed_inputs", vd.analysed.size()},
+                              {"flagged_fraction", vd.flagged}};
     if (report.ray) {
         const RenderStats& s = *report.ray;
         json["ray"] = {

@@ -26,14 +26,15 @@ std::int64_t fixed(double v) {
 }
 
 struct Accumulator {
-    std::atomic<std::int64_t> w{0}, r{0}, g{0}, b{0}, z{0};
+    std::atomic<std::int64_t> w{0}, r{0}, g{0}, b{0}, z{0}, f{0};
 
-    void add(double weight, const float* rgb, float depth) {
+    void add(double weight, const float* rgb, float depth, float flag) {
         w.fetch_add(fixed(weight), std::memory_order_relaxed);
         r.fetch_add(fixed(weight * std::min(rgb[0], kMaxColor)), std::memory_order_relaxed);
         g.fetch_add(fixed(weight * std::min(rgb[1], kMaxColor)), std::memory_order_relaxed);
         b.fetch_add(fixed(weight * std::min(rgb[2], kMaxColor)), std::memory_order_relaxed);
         z.fetch_add(fixed(weight * depth), std::memory_order_relaxed);
+        if (flag > 0) f.fetch_add(fixed(weight * flag), std::memory_order_relaxed);
     }
 };
 
@@ -145,6 +146,7 @@ Film ForwardWarper::render(const Camera& view) const {
         const Camera& in = src.view->camera();
         const float* depth_row = src.view->depth.row(y);
         const float* color_row = src.view->color.row(y);
+        const float* flag_row = src.view->flag.empty() ? nullptr : src.view->flag.row(y);
         const Vec3d disk_centre = Vec3d::Zero();
         const Vec3d disk_axis = in.R_wc.transpose() * in.windowAxis();
         for (int x = 0; x < in.width; ++x) {
@@ -166,7 +168,8 @@ Film ForwardWarper::render(const Camera& view) const {
             // psnr_valid (data/classroom_front, classroom_ico42_256). Colour and depth weights
             // are then equal.
             const double weight = sampleWeights(window_weight, footprint, 1.0).depth;
-            visit(*px, float(view.depthOf(p_view)), weight, color_row + 3 * x);
+            visit(*px, float(view.depthOf(p_view)), weight, color_row + 3 * x,
+                  flag_row ? flag_row[x] : 0.0f);
         }
     };
     const auto forEachRow = [&](auto&& per_row) {
@@ -181,7 +184,7 @@ Film ForwardWarper::render(const Camera& view) const {
 
     // Pass 1: the nearest depth landing on each pixel, per class.
     forEachRow([&](int s, int y) {
-        forEachSample(s, y, [&](const Vec2d& px, float z, double, const float*) {
+        forEachSample(s, y, [&](const Vec2d& px, float z, double, const float*, float) {
             splatter.forEachTarget(px, [&](std::size_t p, int splat_class, double) {
                 atomicMin(front[2 * p + splat_class], z);
             });
@@ -189,18 +192,21 @@ Film ForwardWarper::render(const Camera& view) const {
     });
     // Pass 2: accumulate what lies within the z-band of that nearest depth.
     forEachRow([&](int s, int y) {
-        forEachSample(s, y, [&](const Vec2d& px, float z, double w, const float* rgb) {
+        forEachSample(s, y, [&](const Vec2d& px, float z, double w, const float* rgb, float flag) {
             splatter.forEachTarget(px, [&](std::size_t p, int splat_class, double kernel) {
                 const std::size_t slot = 2 * p + splat_class;
                 if (withinZBand(z, asFloat(front[slot].load(std::memory_order_relaxed)),
                                 m_blend.zband)) {
-                    accumulators[slot].add(w * kernel, rgb, z);
+                    accumulators[slot].add(w * kernel, rgb, z, flag);
                 }
             });
         });
     });
 
     Film film(view.width, view.height);
+    const bool has_flags = std::any_of(sources.begin(), sources.end(),
+                                       [](const SourceCamera& c) { return !c.view->flag.empty(); });
+    if (has_flags) film.flag = Image(view.width, view.height, 1);
     tbb::parallel_for(std::size_t(0), pixel_count, [&](std::size_t p) {
         const Accumulator* acc = &accumulators[2 * p];
         if (acc->w.load() == 0) ++acc;  // no nearest splat kept: the neighbours fill in
@@ -215,6 +221,7 @@ Film ForwardWarper::render(const Camera& view) const {
         film.rgb.pixels[3 * p + 2] = float(double(acc->b.load()) * inv);
         film.depth.pixels[p] = float(double(acc->z.load()) * inv);
         film.weight.pixels[p] = float(double(w) / kFixedScale);
+        if (has_flags) film.flag.pixels[p] = float(double(acc->f.load()) * inv);
     });
     return film;
 }

@@ -168,6 +168,111 @@ TEST(Synth, MirrorSceneShowsTheRoomInTheMirror) {
     for (float v : with_mirror.pixels) EXPECT_GT(v + 1e-6f, 0.0f);
 }
 
+TEST(Synth, MirrorTruthUnfoldsTheReflectedPath) {
+    // Walls at x = −2 (behind the camera) and x = 3, and a mirror rectangle in the plane x = 1.
+    // A ray from C along d meets the mirror after (1 − C.x)/d.x and the wall behind 3/d.x
+    // later; past the mirror it meets the wall ahead after (3 − C.x)/d.x.
+    SynthScene scene = planeAt(-2.0);
+    scene.objects.push_back({"ahead", Quad{{3, 500, -500}, {0, -1000, 0}, {0, 0, 1000}}, {}});
+    const Quad mirror{{1, 0.3, -0.2}, {0, -0.7, 0}, {0, 0, 0.55}};
+    scene.objects.push_back({"mirror", mirror, {{}, 0.9}});
+    const Vec3d C(0.2, 0.05, -0.02);
+    const Camera cam = perspective(40, 30, 80, C, Vec3d(1, 0.1, 0.05));
+    Image virtual_depth, mask, color, depth;
+    renderMirrorTruth(scene, cam, virtual_depth, mask);
+    renderView(scene, cam, 1, color, depth);
+
+    // The mirror's corners projected into the image, in order around it.
+    std::vector<Vec2d> corners;
+    for (const Vec3d& p : {mirror.corner, Vec3d(mirror.corner + mirror.edge_u),
+                           Vec3d(mirror.corner + mirror.edge_u + mirror.edge_v),
+                           Vec3d(mirror.corner + mirror.edge_v)}) {
+        corners.push_back(cam.project(p)->pixel);
+    }
+    auto cross = [](const Vec2d& a, const Vec2d& b) { return a.x() * b.y() - a.y() * b.x(); };
+    const double winding = cross(corners[1] - corners[0], corners[2] - corners[1]) > 0 ? 1 : -1;
+    int inside_count = 0, outside_count = 0;
+    for (int row = 0; row < cam.height; ++row) {
+        for (int col = 0; col < cam.width; ++col) {
+            const Vec2d px(col + 0.5, row + 0.5);
+            // Signed pixel distance inside the nearest edge's line (negative outside).
+            double inside = 1e9;
+            for (int k = 0; k < 4; ++k) {
+                const Vec2d a = corners[k], edge = corners[(k + 1) % 4] - a;
+                inside = std::min(inside, winding * cross(edge, px - a) / edge.norm());
+            }
+            if (std::abs(inside) < 1e-3) continue;  // on an edge: either answer is right
+            const Vec3d d = cam.rayDirection(px);
+            const double along = d.dot(cam.axis());
+            if (inside > 0) {
+                ++inside_count;
+                ASSERT_EQ(mask.at(col, row), 1.0f) << col << "," << row;
+                const double expected = (4 - C.x()) / d.x() * along;
+                ASSERT_NEAR(virtual_depth.at(col, row), expected, 1e-6 * expected);
+                ASSERT_NEAR(depth.at(col, row), (1 - C.x()) / d.x() * along, 1e-6);
+            } else {
+                ++outside_count;
+                ASSERT_EQ(mask.at(col, row), 0.0f) << col << "," << row;
+                ASSERT_EQ(virtual_depth.at(col, row), depth.at(col, row));
+                const double expected = (3 - C.x()) / d.x() * along;
+                ASSERT_NEAR(virtual_depth.at(col, row), expected, 1e-6 * expected);
+            }
+        }
+    }
+    EXPECT_GT(inside_count, 100);
+    EXPECT_GT(outside_count, 100);
+
+    // Equirectangular: the unfolded distance, (4 − C.x)/d.x on the mirror.
+    const Camera erp = equirect(72, 36, C);
+    renderMirrorTruth(scene, erp, virtual_depth, mask);
+    renderView(scene, erp, 1, color, depth);
+    int on_mirror = 0;
+    for (int row = 0; row < erp.height; ++row) {
+        for (int col = 0; col < erp.width; ++col) {
+            const Vec3d d = erp.rayDirection({col + 0.5, row + 0.5});
+            const Vec3d at_mirror = C + (1 - C.x()) / d.x() * d;
+            const bool hits = d.x() > 0 && at_mirror.y() > -0.4 && at_mirror.y() < 0.3 &&
+                              at_mirror.z() > -0.2 && at_mirror.z() < 0.35;
+            ASSERT_EQ(mask.at(col, row), hits ? 1.0f : 0.0f) << col << "," << row;
+            if (hits) {
+                ++on_mirror;
+                EXPECT_NEAR(virtual_depth.at(col, row), (4 - C.x()) / d.x(), 1e-5);
+            } else {
+                EXPECT_EQ(virtual_depth.at(col, row), depth.at(col, row));
+            }
+        }
+    }
+    EXPECT_GT(on_mirror, 10);
+}
+
+TEST(Synth, MirrorSceneFacingViewsSeeMostlyMirrorInAFrame) {
+    const SynthScene scene = makeScene("mirror");
+    ASSERT_TRUE(scene.focus);
+    // The development set's settings: 103 × 69 facing views.
+    CameraSettings s;
+    s.width = s.height = 256, s.fov_deg = 110;
+    const auto rig = makeRig(parseRigSpec("icosphere:2:0.4"), s);
+    for (const Camera& view : gtViews("facing", rig, s, scene.focus)) {
+        Image virtual_depth, mask;
+        renderMirrorTruth(scene, view, virtual_depth, mask);
+        double mirror = 0;
+        for (float m : mask.pixels) mirror += m;
+        EXPECT_GT(mirror / mask.pixels.size(), 0.5) << view.name;
+    }
+    // Rays from the centre to 5 cm inside and outside the mirror's right edge (1.3 m from its
+    // centre): the mirror reflects; the frame, 1.5 mm behind it, is Lambertian.
+    const Vec3d across(std::sin(radians(20)), -std::cos(radians(20)), 0);
+    const auto inside = scene.trace(Vec3d::Zero(), (*scene.focus + 1.25 * across).normalized());
+    EXPECT_EQ(inside.mirrors, 1);
+    const Vec3d dir = (*scene.focus + 1.35 * across).normalized();
+    const auto frame = scene.trace(Vec3d::Zero(), dir);
+    EXPECT_EQ(frame.mirrors, 0);
+    ASSERT_TRUE(frame.surface);
+    EXPECT_EQ(frame.surface->name, "mirror frame");
+    const Vec3d back(std::cos(radians(20)), std::sin(radians(20)), 0);  // the mirror's normal
+    EXPECT_NEAR(frame.length, (back.dot(*scene.focus) + 0.0015) / back.dot(dir), 1e-9);
+}
+
 TEST(Synth, EquirectangularRoomIsClosedAndBounded) {
     const Camera cam = equirect(65, 33, Vec3d::Zero());  // odd: a pixel centre on (0°, 0°)
     Image color, depth;
@@ -279,6 +384,54 @@ TEST(Synth, GroundTruthViews) {
     EXPECT_THROW((void)gtViews("centre+default", rig, s), Error);  // A_front twice
     EXPECT_THROW((void)gtViews("sideways", rig, s), Error);
     EXPECT_THROW((void)gtViews("missing.json", rig, s), Error);
+    EXPECT_THROW((void)gtViews("facing", rig, s), Error);  // no focus
+
+    const Vec3d focus(3, -0.2, 0);
+    const auto with_focus = gtViews("default", rig, s, focus);
+    ASSERT_EQ(with_focus.size(), 22u);
+    EXPECT_EQ(with_focus[16].name, "F0_centre");
+    EXPECT_EQ(with_focus[21].name, "F5_forward");
+}
+
+TEST(Synth, FacingViewsLookAtTheFocusWithTheRigsDetail) {
+    CameraSettings s;
+    s.width = s.height = 256, s.fov_deg = 110;
+    const auto rig = makeRig(parseRigSpec("icosphere:2:0.4"), s);
+    const Vec3d focus(3, -0.2, 0);
+    const auto views = gtViews("facing", rig, s, focus);
+    ASSERT_EQ(views.size(), 6u);
+    // 2·fx·tan 30° with fx = 128 / tan 55°: 103.5 pixels wide, rounded to 103.
+    const double fx = 128 / std::tan(radians(55));
+    for (const Camera& v : views) {
+        EXPECT_EQ(v.width, 103) << v.name;
+        EXPECT_EQ(v.height, 69) << v.name;
+        EXPECT_NEAR(v.fx, fx, 1e-9 * fx) << v.name;
+        const auto at = v.project(focus);
+        ASSERT_TRUE(at);
+        EXPECT_LT((at->pixel - Vec2d(51.5, 34.5)).norm(), 1e-9) << v.name;
+    }
+    // Offsets in the centre view's frame: x right, y down, z along its axis.
+    const Camera& centre = views[0];
+    EXPECT_LT(centre.C.norm(), 1e-15);
+    const std::pair<const char*, Vec3d> offsets[] = {{"F1_left", {-0.24, 0, 0}},
+                                                     {"F2_right", {0.24, 0, 0}},
+                                                     {"F3_up", {0, -0.24, 0}},
+                                                     {"F4_down", {0, 0.24, 0}},
+                                                     {"F5_forward", {0, 0, 0.24}}};
+    for (int i = 1; i < 6; ++i) {
+        EXPECT_EQ(views[i].name, offsets[i - 1].first);
+        const Vec3d local = centre.R_wc.transpose() * (views[i].C - centre.C);
+        EXPECT_LT((local - offsets[i - 1].second).norm(), 1e-12) << views[i].name;
+    }
+    // From equirectangular settings: their pixels per radian, W / 2π.
+    s.projection = Projection::Equirectangular;
+    s.width = 512, s.height = 256;
+    const Camera from_erp = gtViews("facing", rig, s, focus)[0];
+    EXPECT_EQ(from_erp.projection, Projection::Perspective);
+    EXPECT_NEAR(from_erp.fx, 512 / (2 * kPi), 1e-9);
+    EXPECT_EQ(from_erp.width, 94);
+    // A focus inside the offsets has no facing views.
+    EXPECT_THROW((void)gtViews("facing", rig, s, Vec3d(0.1, 0, 0)), Error);
 }
 
 TEST(Synth, SceneNames) {
@@ -320,6 +473,24 @@ TEST(Synth, WritesALightFieldThatLoadsBack) {
     EXPECT_EQ(loadLightField(dir / "gt").views.size(), 4u);
 }
 
+TEST(Synth, WritesTruthLayersOnRequest) {
+    const test::ScratchDir dir("synth-truth");
+    const SynthScene scene = makeScene("mirror");
+    const Camera cam = perspective(24, 16, 60, Vec3d::Zero(), *scene.focus);
+    (void)writeSyntheticViews(scene, {cam}, 1, dir / "plain", "plain");
+    EXPECT_FALSE(std::filesystem::exists(dir / "plain" / "view_mirror.png"));
+    (void)writeSyntheticViews(scene, {cam}, 1, dir / "truth", "truth", true);
+    Image virtual_depth, mask;
+    renderMirrorTruth(scene, cam, virtual_depth, mask);
+    EXPECT_EQ(readImageFile(dir / "truth" / "view_virtual_depth.exr").image.pixels,
+              virtual_depth.pixels);
+    EXPECT_EQ(readImageFile(dir / "truth" / "view_mirror.png").image.pixels, mask.pixels);
+    double mirror = 0;
+    for (float m : mask.pixels) mirror += m;
+    EXPECT_GT(mirror, 0);
+    EXPECT_LT(mirror, mask.pixels.size());
+}
+
 TEST(Synth, NothingVisibleIsAnError) {
     const test::ScratchDir dir("synth-empty");
     const auto cams = std::vector<Camera>{perspective(8, 8, 60, Vec3d::Zero(), -Vec3d::UnitX())};
@@ -342,13 +513,16 @@ TEST(SynthCli, WritesRigAndGroundTruth) {
     const test::ScratchDir dir("synth-cli");
     const auto ok = test::runOdibr(
         "synth --scene plane --rig plane:2:2:0.1 --res 24x16 "
-        "--samples 2 --gt centre --out " +
+        "--samples 2 --gt centre --truth-layers --out " +
         (dir / "lf").string());
     ASSERT_EQ(ok.exit_code, 0) << ok.err;
     const LightField lf = loadLightField(dir / "lf");
     ASSERT_EQ(lf.views.size(), 4u);
     EXPECT_EQ(lf.views[0].color.width, 24);
     EXPECT_EQ(loadLightField(dir / "lf" / "gt").views.size(), 4u);
+    EXPECT_TRUE(std::filesystem::exists(dir / "lf" / "gt" / "A_front_virtual_depth.exr"));
+    EXPECT_TRUE(std::filesystem::exists(dir / "lf" / "gt" / "A_front_mirror.png"));
+    EXPECT_FALSE(std::filesystem::exists(dir / "lf" / "v000_mirror.png"));  // gt views only
 
     const auto bad = test::runOdibr("synth --scene kitchen --rig icosphere:1:0.3 --res 8 --out " +
                                     (dir / "bad").string());

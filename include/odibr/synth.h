@@ -7,7 +7,8 @@
 // filter) in linear light; depth is exact at pixel centres (one ray through (col+0.5,
 // row+0.5)): planar z for perspective cameras, distance for equirectangular ones, 0 where the
 // ray hits nothing. A mirror pixel's depth is the mirror surface's; its colour is what the
-// mirror reflects.
+// mirror reflects. renderMirrorTruth gives, for view-dependent rendering, the depth of the
+// reflection itself and which pixels show a mirror.
 
 #include <filesystem>
 #include <limits>
@@ -78,6 +79,8 @@ struct SynthScene {
     Vec3d light = Vec3d(-0.3, 0.4, 1.0).normalized();  // unit direction towards the light
     double ambient = 0.3;  // shade = albedo · (ambient + (1 − ambient) · max(0, n·light))
     int max_bounces = 4;   // mirror reflections followed before a ray turns black
+    // The point of interest that the "facing" gt views look at; scenes without one have none.
+    std::optional<Vec3d> focus;
 
     struct Hit {
         double t;
@@ -87,6 +90,16 @@ struct SynthScene {
     // The nearest object along origin + t·dir (dir unit), ignoring `skip`.
     [[nodiscard]] std::optional<Hit> intersect(const Vec3d& origin, const Vec3d& dir,
                                                const SynthObject* skip = nullptr) const;
+    // A ray followed through mirror reflections to the first Lambertian surface.
+    struct Path {
+        int mirrors = 0;               // reflections on the way
+        double length = 0;             // along the whole path, up to the surface
+        Vec3d weight = Vec3d::Ones();  // product of the mirrors' reflectances
+        Vec3d point, normal;           // on the surface; the normal faces the last segment
+        // Null where the ray leaves the scene or meets a mirror after max_bounces reflections.
+        const SynthObject* surface = nullptr;
+    };
+    [[nodiscard]] Path trace(const Vec3d& origin, const Vec3d& dir) const;
     // Linear RGB in [0, 1] seen along the ray; black where it leaves the scene.
     [[nodiscard]] Vec3d radiance(const Vec3d& origin, const Vec3d& dir) const;
 };
@@ -96,7 +109,9 @@ struct SynthScene {
 //   room    a closed 9 × 7 × 3 m room (walls 3.5–5 m away, floor 1.5 m below) with checker,
 //           stripe and noise textures at several frequencies and boxes, spheres and
 //           cylinders 0.8–4 m from the centre
-//   mirror  the room with a 1.6 × 1.8 m perfect mirror 3 m ahead, turned 20° about Z
+//   mirror  the room with a 2.6 × 2.0 m perfect mirror (reflectance 0.9) centred at
+//           (3, −0.2, 0), vertical and turned 20° about Z, in a 10 cm noise-textured
+//           Lambertian frame (a board 1.5 mm behind it); its focus is the mirror's centre
 //   deep    small spheres 0.5 m from the centre (0.1 m from a 0.4 m rig), objects at 2, 10,
 //           50 and 200 m and a sky sphere at 1000 m
 [[nodiscard]] std::vector<std::string> sceneNames();
@@ -107,18 +122,38 @@ struct SynthScene {
 void renderView(const SynthScene& scene, const Camera& camera, int samples, Image& color,
                 Image& depth);
 
+// Per pixel centre of `camera`, what the ray shows, as rendering a reflection needs it:
+//   virtual_depth  the depth of the surface the ray ends on, with the path through mirrors
+//                  unfolded along the first ray: its whole length (planar depth: times the
+//                  ray direction's component along the camera axis; distance for
+//                  equirectangular cameras); the ordinary depth where no mirror is on the
+//                  way; 0 where the path ends in nothing (leaves the scene, max_bounces);
+//   mirror_mask    1 where the ray's first hit is a mirror, else 0.
+// One channel each; TBB-parallel over rows; deterministic.
+void renderMirrorTruth(const SynthScene& scene, const Camera& camera, Image& virtual_depth,
+                       Image& mirror_mask);
+
 // Ground-truth view sets, built with `settings` around the rig centre:
 //   the four directions at the centre: A_front (+X), A_left (+Y), A_back, A_right;
 //   ring views: 4 per ring (azimuths 45°, 135°, 225°, 315°) on horizontal rings at 0.25, 0.5
-//   and 0.75 of the rig radius, all looking front (+X), named ring25_az045 and so on.
+//   and 0.75 of the rig radius, all looking front (+X), named ring25_az045 and so on;
+//   facing views: 6 perspective views that each look at `focus` with a 60° horizontal field
+//   of view, 3:2, at the pixels per degree that `settings` have at the image centre (the
+//   size rounded, the field of view adjusted to it): F0_centre at the centre and, 0.6 of the
+//   rig radius away from it, F1_left, F2_right, F3_up, F4_down (across the centre view's
+//   line of sight, as that view sees them) and F5_forward (towards the focus).
 [[nodiscard]] std::vector<Camera> centreViews(const Vec3d& centre, const CameraSettings& settings);
 [[nodiscard]] std::vector<Camera> ringViews(const Vec3d& centre, double rig_radius,
                                             const CameraSettings& settings);
-// GT spec: "default" (= "centre+rings"), "centre", "rings", "none", a cameras.json file
-// (cameras as they are), or a rig spec (cameras named gt000...); several joined by '+'.
-// The rig radius is the largest distance of a rig camera from the rig's mean centre.
+[[nodiscard]] std::vector<Camera> facingViews(const Vec3d& centre, double rig_radius,
+                                              const Vec3d& focus, const CameraSettings& settings);
+// GT spec: "default" (= "centre+rings", and "+facing" when there is a focus), "centre",
+// "rings", "facing" (odibr::Error without a focus), "none", a cameras.json file (cameras as
+// they are), or a rig spec (cameras named gt000...); several joined by '+'. The rig radius is
+// the largest distance of a rig camera from the rig's mean centre.
 [[nodiscard]] std::vector<Camera> gtViews(const std::string& spec, const std::vector<Camera>& rig,
-                                          const CameraSettings& settings);
+                                          const CameraSettings& settings,
+                                          const std::optional<Vec3d>& focus = std::nullopt);
 
 struct SynthStats {
     std::size_t views = 0;
@@ -127,18 +162,22 @@ struct SynthStats {
 };
 // Renders every camera into DIR as a light field: <name>_color.png (8-bit sRGB),
 // <name>_depth.exr (float metres) and, last, cameras.json with NameColor/NameDepth and
-// Depth_range set to the true range of the rendered depth. Throws odibr::Error when no
-// camera sees the scene.
+// Depth_range set to the true range of the rendered depth. With truth_layers also
+// renderMirrorTruth's <name>_virtual_depth.exr (float metres) and <name>_mirror.png (8-bit,
+// 255 = mirror), which cameras.json does not list. Throws odibr::Error when no camera sees
+// the scene.
 SynthStats writeSyntheticViews(const SynthScene& scene, const std::vector<Camera>& cameras,
                                int samples, const std::filesystem::path& dir,
-                               const std::string& content_name);
-// The rig's light field in DIR and the gt views' in DIR/gt (skipped when gt is empty).
+                               const std::string& content_name, bool truth_layers = false);
+// The rig's light field in DIR and the gt views' in DIR/gt (skipped when gt is empty), the
+// truth layers with the gt views only.
 struct SynthLightFieldStats {
     SynthStats rig, gt;
 };
 SynthLightFieldStats writeSyntheticLightField(const SynthScene& scene,
                                               const std::vector<Camera>& rig,
                                               const std::vector<Camera>& gt, int samples,
-                                              const std::filesystem::path& dir);
+                                              const std::filesystem::path& dir,
+                                              bool gt_truth_layers = false);
 
 }  // namespace odibr

@@ -18,6 +18,7 @@ struct SynthArgs {
     double fov = 90;
     int samples = 4;
     int threads = 0;
+    bool truth_layers = false;
 };
 
 void printStats(const char* what, const SynthStats& s, const std::string& dir) {
@@ -35,13 +36,13 @@ int runSynth(const SynthArgs& args) {
     CameraSettings settings = cameraSettingsOf(args.projection, args.res, args.fov);
     const RigSpec spec = parseRigSpec(args.rig, "--rig");
     const std::vector<Camera> rig = makeRig(spec, settings);
-    const std::vector<Camera> gt = gtViews(args.gt, rig, settings);
+    const std::vector<Camera> gt = gtViews(args.gt, rig, settings, scene.focus);
 
     std::printf("scene %s, rig %s, %dx%d, %dx%d samples\n", scene.name.c_str(),
                 rigSpecText(spec).c_str(), settings.width, settings.height, args.samples,
                 args.samples);
     const SynthLightFieldStats stats =
-        writeSyntheticLightField(scene, rig, gt, args.samples, args.out);
+        writeSyntheticLightField(scene, rig, gt, args.samples, args.out, args.truth_layers);
     printStats("rig", stats.rig, args.out);
     if (!gt.empty()) printStats("gt", stats.gt, args.out + "/gt");
     return 0;
@@ -65,9 +66,11 @@ Subcommand addSynth(CLI::App& app) {
     sub->add_option("--samples", args->samples, "Colour samples per pixel and axis (S x S)")
         ->capture_default_str();
     sub->add_option("--gt", args->gt,
-                    "GT views: default (= centre+rings) | centre | rings | none | FILE.json | "
-                    "RIG SPEC, joined by +")
+                    "GT views: default (= centre+rings, +facing with a focus) | centre | rings | "
+                    "facing | none | FILE.json | RIG SPEC, joined by +")
         ->capture_default_str();
+    sub->add_flag("--truth-layers", args->truth_layers,
+                  "Also write each gt view's <Name>_virtual_depth.exr and <Name>_mirror.png");
     sub->add_option("--threads", args->threads, "Worker threads (0 = all cores)")
         ->capture_default_str();
     return {sub, [args]() { return runSynth(*args); }};

@@ -14,7 +14,8 @@ namespace odibr {
 namespace fs = std::filesystem;
 
 SynthStats writeSyntheticViews(const SynthScene& scene, const std::vector<Camera>& cameras,
-                               int samples, const fs::path& dir, const std::string& content_name) {
+                               int samples, const fs::path& dir, const std::string& content_name,
+                               bool truth_layers) {
     if (samples < 1) throw Error("", "samples", std::to_string(samples), "expected >= 1");
     for (const Camera& camera : cameras) {
         // Names become file names inside DIR (a camera file may hold any name).
@@ -49,6 +50,13 @@ SynthStats writeSyntheticViews(const SynthScene& scene, const std::vector<Camera
         }
         writeImageFile(dir / entry.color_file, srgbEncoded(color), SampleType::Uint8);
         writeImageFile(dir / entry.depth_file, depth, SampleType::Float);
+        if (truth_layers) {
+            Image virtual_depth, mirror_mask;
+            renderMirrorTruth(scene, camera, virtual_depth, mirror_mask);
+            writeImageFile(dir / (camera.name + "_virtual_depth.exr"), virtual_depth,
+                           SampleType::Float);
+            writeImageFile(dir / (camera.name + "_mirror.png"), mirror_mask, SampleType::Uint8);
+        }
         list.cameras.push_back(std::move(entry));
     }
     if (!(far > 0)) {
@@ -71,12 +79,13 @@ SynthStats writeSyntheticViews(const SynthScene& scene, const std::vector<Camera
 SynthLightFieldStats writeSyntheticLightField(const SynthScene& scene,
                                               const std::vector<Camera>& rig,
                                               const std::vector<Camera>& gt, int samples,
-                                              const fs::path& dir) {
+                                              const fs::path& dir, bool gt_truth_layers) {
     SynthLightFieldStats stats;
     stats.rig = writeSyntheticViews(scene, rig, samples, dir, "odibr synth " + scene.name);
     if (!gt.empty()) {
-        stats.gt = writeSyntheticViews(scene, gt, samples, dir / "gt",
-                                       "odibr synth " + scene.name + " ground truth");
+        stats.gt =
+            writeSyntheticViews(scene, gt, samples, dir / "gt",
+                                "odibr synth " + scene.name + " ground truth", gt_truth_layers);
     }
     return stats;
 }

@@ -21,25 +21,37 @@ std::optional<SynthScene::Hit> SynthScene::intersect(const Vec3d& origin, const 
     return best;
 }
 
-Vec3d SynthScene::radiance(const Vec3d& origin, const Vec3d& dir) const {
-    Vec3d o = origin, d = dir, weight = Vec3d::Ones();
+SynthScene::Path SynthScene::trace(const Vec3d& origin, const Vec3d& dir) const {
+    Path path;
+    Vec3d o = origin, d = dir;
     const SynthObject* skip = nullptr;
     for (int bounce = 0; bounce <= max_bounces; ++bounce) {
         const auto hit = intersect(o, d, skip);
-        if (!hit) return Vec3d::Zero();
+        if (!hit) return path;
+        path.length += hit->t;
         const Vec3d p = o + hit->t * d;
         const Material& m = hit->object->material;
         if (m.mirror > 0) {
-            weight *= m.mirror;
+            ++path.mirrors;
+            path.weight *= m.mirror;
             o = p;
             d = d - 2 * d.dot(hit->normal) * hit->normal;
             skip = hit->object;  // a convex mirror cannot see itself
             continue;
         }
-        const double shade = ambient + (1 - ambient) * std::max(0.0, hit->normal.dot(light));
-        return weight.cwiseProduct(albedoAt(m.texture, p)) * shade;
+        path.surface = hit->object;
+        path.point = p;
+        path.normal = hit->normal;
+        return path;
     }
-    return Vec3d::Zero();
+    return path;
+}
+
+Vec3d SynthScene::radiance(const Vec3d& origin, const Vec3d& dir) const {
+    const Path path = trace(origin, dir);
+    if (!path.surface) return Vec3d::Zero();
+    const double shade = ambient + (1 - ambient) * std::max(0.0, path.normal.dot(light));
+    return path.weight.cwiseProduct(albedoAt(path.surface->material.texture, path.point)) * shade;
 }
 
 }  // namespace odibr

@@ -106,13 +106,22 @@ SynthScene roomScene() {
 SynthScene mirrorScene() {
     SynthScene s = roomScene();
     s.name = "mirror";
-    // Vertical, 1.6 m wide and 1.8 m tall, centred 3 m ahead and turned 20° about Z.
+    // Vertical, 2.6 m wide and 2.0 m tall, centred 3 m ahead and turned 20° about Z; its
+    // front faces the origin. Clear of the shelf, behind the crate and the ball. Seen at an
+    // angle and partly behind the ball, it still fills half of every facing gt view.
     const double yaw = radians(20);
-    Quad mirror;
-    mirror.edge_u = 1.6 * Vec3d(std::sin(yaw), -std::cos(yaw), 0);
-    mirror.edge_v = Vec3d(0, 0, 1.8);
-    mirror.corner = Vec3d(3.0, -0.2, 0.0) - mirror.edge_u / 2 - mirror.edge_v / 2;
-    add(s, "mirror", mirror, Texture{}, 0.9);
+    const Vec3d centre(3.0, -0.2, 0.0), across(std::sin(yaw), -std::cos(yaw), 0);
+    const Vec3d up = Vec3d::UnitZ(), back(std::cos(yaw), std::sin(yaw), 0);
+    auto rectangle = [&](double width, double height, const Vec3d& at) {
+        return Quad{at - width / 2 * across - height / 2 * up, width * across, height * up};
+    };
+    add(s, "mirror", rectangle(2.6, 2.0, centre), Texture{}, 0.9);
+    // The frame, 10 cm on each side: a board just behind the mirror, so that no ray slips
+    // between the two and the mirror's edge is the frame's inner edge. A detector must tell
+    // its texture from a reflection.
+    add(s, "mirror frame", rectangle(2.8, 2.2, centre + 0.0015 * back),
+        noise({0.3, 0.16, 0.07}, {0.85, 0.6, 0.35}, 0.04, 3));
+    s.focus = centre;
     return s;
 }
 

@@ -1,6 +1,7 @@
 // Surfels (ray/surfels): one disc per valid depth pixel, its normal, the radius that covers the
 // pixel's footprint without cracks and never bridges a depth edge, the per-pixel edge and
-// smooth-block flags, and the radius cap at grazing angles.
+// smooth-block flags, the radius cap at grazing angles, and the planarity rule that keeps a
+// grazing plane one surface.
 
 #include <gtest/gtest.h>
 
@@ -215,8 +216,10 @@ SynthScene grazingFloor(double wall_distance) {
 }
 
 // No surfel's radius exceeds max_stretch × its camera-facing footprint (within float
-// rounding, 1e-5 relative), and the cap is what bounds the farthest rows' discs.
-TEST(HardCases, GrazingSurfelsStayWithinTheRadiusCap) {
+// rounding, 1e-5 relative) unless the floor's footprint is larger: pixels whose inverse depth
+// is collinear with their neighbours' along both axes lie on a proven plane and cover their
+// whole footprint, however grazing; beside the horizon (no depth above) the cap still binds.
+TEST(HardCases, GrazingSurfelsExceedTheRadiusCapOnlyOnAProvenPlane) {
     const SynthScene scene = grazingFloor(300);
     const Camera cam = perspectiveView(cameraSettings(48, 48), Vec3d::Zero(), {0, 0, 0});
     const LightField lf = synthLightField(scene, {cam}, 1);
@@ -224,7 +227,7 @@ TEST(HardCases, GrazingSurfelsStayWithinTheRadiusCap) {
     const SurfelSet surfels = buildSurfels(lf.views[0], Vec3d::Zero(), settings);
     ASSERT_GT(surfels.size(), 48u * 20);
     const Vec3d floor_normal = cam.R_wc.transpose() * Vec3d::UnitZ();
-    std::size_t capped = 0;
+    std::size_t beyond_cap = 0, uncapped = 0;
     for (std::size_t i = 0; i < surfels.size(); ++i) {
         // A surfel's centre is its pixel's centre unprojected.
         const Vec3d world = surfels.centre(i).cast<double>() + surfels.origin;
@@ -234,18 +237,23 @@ TEST(HardCases, GrazingSurfelsStayWithinTheRadiusCap) {
         const Vec3d p = cam.toCamera(world);
         const double facing = footprintCircumradius(cam, x, y, p, -p.normalized());
         const double cap = settings.max_stretch * facing;
+        const double footprint = footprintCircumradius(cam, x, y, p, floor_normal);
         const double radius = surfels.radius(i);
         ASSERT_TRUE(std::isfinite(radius) && radius > 0) << x << "," << y;
-        EXPECT_LE(radius, cap * (1 + 1e-5)) << x << "," << y;
-        capped += footprintCircumradius(cam, x, y, p, floor_normal) > 1.01 * cap;
+        EXPECT_LE(radius, std::max(cap, footprint) * (1 + 1e-5)) << x << "," << y;
+        if (footprint > 1.01 * cap) {
+            ++beyond_cap;
+            uncapped += radius >= footprint * (1 - 1e-4);
+        }
     }
-    EXPECT_GT(capped, 48u) << "the cap binds on the rows near the horizon";
+    EXPECT_GT(uncapped, 48u) << "rows of the plane cover their footprints beyond the cap";
+    EXPECT_LT(uncapped, beyond_cap) << "the cap binds on the row beside the horizon";
 }
 
 // Rendering the grazing floor: no disc stands in front of the true surface by more than the
 // depth step to a neighbouring pixel (or 5 %, where that is smaller) on more than 0.5 % of the
-// covered pixels. Where rows differ by more than the 5 % edge threshold the floor counts as
-// depth edges and its discs face their cameras, so only that far may they reach.
+// covered pixels: the floor's discs lie in its plane, also where rows differ by more than the
+// 5 % edge threshold.
 TEST_P(BothRenderers, GrazingFloorGrowsNoDiscs) {
     const std::string method = GetParam();
     const SynthScene scene = grazingFloor(6);

@@ -5,6 +5,7 @@
 // renderer by first hits of surfels, the forward warper by projecting every input pixel.
 
 #include <algorithm>
+#include <cmath>
 
 #include "odibr/disk_window.h"
 #include "odibr/image.h"
@@ -23,6 +24,26 @@ constexpr float kDefaultZBand = kSameSurfaceThreshold;
     return hi - lo <= threshold * lo;
 }
 
+// Planarity in inverse depth: on a plane, 1/z (depth-map value) is affine in pixel coordinates,
+// so three pixels in a row along an image axis lie on one plane when their inverse depths are
+// collinear: the two steps agree within this fraction of their mean. Ground seen at grazing
+// angles jumps by more than the same-surface threshold from row to row and passes it; a depth
+// edge (a step, not a slope) does not.
+constexpr double kCollinearTolerance = 0.1;
+
+[[nodiscard]] inline bool inverseDepthsCollinear(float before, float at, float after) {
+    const double step_in = 1.0 / at - 1.0 / before, step_out = 1.0 / after - 1.0 / at;
+    return std::abs(step_out - step_in) <=
+           kCollinearTolerance * 0.5 * (std::abs(step_in) + std::abs(step_out));
+}
+
+// Whether the valid pixels (x, y) and (x + dx, y + dy) of a depth image lie on one surface:
+// a relative jump within the threshold, or the four pixels on the axis through both, from
+// (x − dx, y − dy) to (x + 2dx, y + 2dy), one plane (collinear inverse depths on both sides
+// of the pair). Needing both sides keeps a single pixel of depth between two surfaces an edge.
+[[nodiscard]] bool sameSurfaceAlong(const Image& depth, int x, int y, int dx, int dy,
+                                    float threshold);
+
 // The z-band rule: of the samples that land on one output pixel the nearest wins, and those
 // within a relative band behind it blend with it.
 [[nodiscard]] inline bool withinZBand(float z, float z_front, float band) {
@@ -34,7 +55,8 @@ constexpr float kDefaultZBand = kSameSurfaceThreshold;
 constexpr double kGrazingCosine = 0.17364817766693033;  // cos 80°
 
 // Whether pixel (x, y) of a depth image touches a depth edge: some 8-neighbour inside the image
-// has no valid depth or lies on another surface. Such a pixel's colour mixes both sides.
+// has no valid depth or lies on another surface (sameSurfaceAlong). Such a pixel's colour
+// mixes both sides.
 [[nodiscard]] bool touchesDepthEdge(const Image& depth, int x, int y, float threshold);
 
 // Relative weight of a colour sampled wholly from pixels that touch a depth edge: such

@@ -34,31 +34,51 @@ class ViewGeometry {
     // Tangent along one image axis from the neighbours on the same surface, if any.
     [[nodiscard]] std::optional<Vec3d> tangent(int x, int y, int dx, int dy,
                                                float threshold) const {
-        const float z = depth(x, y);
         const bool after =
-            valid(x + dx, y + dy) && sameSurface(z, depth(x + dx, y + dy), threshold);
+            valid(x + dx, y + dy) && sameSurfaceAlong(m_depth, x, y, dx, dy, threshold);
         const bool before =
-            valid(x - dx, y - dy) && sameSurface(z, depth(x - dx, y - dy), threshold);
+            valid(x - dx, y - dy) && sameSurfaceAlong(m_depth, x, y, -dx, -dy, threshold);
         if (after && before) return point(x + dx, y + dy) - point(x - dx, y - dy);
         if (after) return point(x + dx, y + dy) - point(x, y);
         if (before) return point(x, y) - point(x - dx, y - dy);
         return std::nullopt;
     }
 
-    // Whether pixel (nx, ny) lies beyond a depth edge from a pixel at depth z: missing, or on
-    // a farther surface.
-    [[nodiscard]] bool beyondEdge(int nx, int ny, float z, float threshold) const {
-        return !valid(nx, ny) || (depth(nx, ny) > z && !sameSurface(z, depth(nx, ny), threshold));
+    // Whether the pixel's inverse depth is collinear with both neighbours' along both axes:
+    // a plane, on which the footprint of the pixel is exact however grazing the view.
+    [[nodiscard]] bool planar(int x, int y) const {
+        const auto along = [&](int dx, int dy) {
+            return valid(x - dx, y - dy) && valid(x + dx, y + dy) &&
+                   inverseDepthsCollinear(depth(x - dx, y - dy), depth(x, y),
+                                          depth(x + dx, y + dy));
+        };
+        return along(1, 0) && along(0, 1);
+    }
+
+    // Whether pixel (nx, ny) lies beyond a depth edge from a disc at depth z: missing, or
+    // farther and on another surface, by the relative jump or, for a disc on a surface
+    // (`plane` · p = `offset` in the camera frame), by the depth the plane predicts along the
+    // pixel's ray (rows of a grazing plane jump by more than the threshold).
+    [[nodiscard]] bool beyondEdge(int nx, int ny, float z, const Vec3d* plane, double offset,
+                                  float threshold) const {
+        if (!valid(nx, ny)) return true;
+        const float zn = depth(nx, ny);
+        if (zn <= z || sameSurface(z, zn, threshold)) return false;
+        if (!plane) return true;
+        const double denom = m_cam.directionCamera({nx + 0.5, ny + 0.5}).dot(*plane);
+        const double predicted = std::abs(denom) < 1e-12 ? 0.0 : offset / denom;
+        return !(predicted > 0 && sameSurface(zn, float(predicted), threshold));
     }
 
     // Calls visit(direction, adjacent) with the camera-frame centre ray of every pixel within
     // `reach` pixels that lies beyond a depth edge from (x, y); `adjacent` for 8-neighbours.
     template <typename Visit>
-    void forEachBeyondEdge(int x, int y, int reach, float threshold, Visit&& visit) const {
+    void forEachBeyondEdge(int x, int y, int reach, const Vec3d* plane, double offset,
+                           float threshold, Visit&& visit) const {
         const float z = depth(x, y);
         for (int ny = std::max(0, y - reach); ny <= std::min(m_h - 1, y + reach); ++ny) {
             for (int nx = std::max(0, x - reach); nx <= std::min(m_w - 1, x + reach); ++nx) {
-                if (beyondEdge(nx, ny, z, threshold)) {
+                if (beyondEdge(nx, ny, z, plane, offset, threshold)) {
                     const bool adjacent = std::abs(nx - x) <= 1 && std::abs(ny - y) <= 1;
                     visit(m_cam.directionCamera({nx + 0.5, ny + 0.5}), adjacent);
                 }
@@ -146,34 +166,42 @@ SurfelSet buildSurfels(const View& view, const Vec3d& origin, const SurfelSettin
             const auto ty = geometry.tangent(x, y, 0, 1, settings.edge_threshold);
             const Vec3d facing = -p.normalized();
             Vec3d normal = facing;
+            bool on_surface = false;
             if (tx && ty) {
                 const Vec3d cross = tx->cross(*ty);
-                if (cross.squaredNorm() > 0) normal = cross.normalized();
+                on_surface = cross.squaredNorm() > 0;
+                if (on_surface) normal = cross.normalized();
                 if (normal.dot(facing) < 0) normal = -normal;
             }
             const Vec3d corners[4] = {
                 geometry.cornerDirection(x, y), geometry.cornerDirection(x + 1, y),
                 geometry.cornerDirection(x, y + 1), geometry.cornerDirection(x + 1, y + 1)};
             const auto fronto = footprintCorners(p, facing, corners);
-            const double cap = settings.max_stretch * (fronto ? circumradius(p, *fronto) : 0.0);
+            const double fronto_radius = fronto ? circumradius(p, *fronto) : 0.0;
+            const double cap = settings.max_stretch * fronto_radius;
             const auto footprint = footprintCorners(p, normal, corners);
-            double radius = std::min(footprint ? circumradius(p, *footprint) : cap, cap);
+            double radius = footprint ? circumradius(p, *footprint) : cap;
+            // The footprint is estimated from neighbours, and capped, except on a proven plane:
+            // there it is exact, and a capped disc seen beyond the grazing cap would leave gaps
+            // between rows.
+            if (!(footprint && on_surface && geometry.planar(x, y))) radius = std::min(radius, cap);
             // A disc circumscribes its pixel's footprint and, where the footprint is long and
             // thin, reaches pixels on either side of it. It must never cover the ray of a pixel
             // across a depth edge, which would grow the near surface over the far one: toward
             // a neighbour it stops halfway (where the edge lies), before farther pixels just
             // short of their rays.
-            const double fronto_radius = fronto ? circumradius(p, *fronto) : radius;
-            const int reach =
-                int(std::ceil(radius / std::max(fronto_radius, 1e-30) * std::sqrt(0.5)));
+            const int reach = int(std::ceil(
+                radius / std::max(fronto ? fronto_radius : radius, 1e-30) * std::sqrt(0.5)));
             const double plane = p.dot(normal);
             geometry.forEachBeyondEdge(
-                x, y, reach, settings.edge_threshold, [&](const Vec3d& ray, bool adjacent) {
+                x, y, reach, on_surface ? &normal : nullptr, plane, settings.edge_threshold,
+                [&](const Vec3d& ray, bool adjacent) {
                     const double denom = ray.dot(normal);
                     const double s = std::abs(denom) < 1e-12 ? -1.0 : plane / denom;
                     const double share = adjacent ? 0.5 : 0.95;
-                    radius = std::min(
-                        radius, s > 0 ? share * (ray * s - p).norm() : radius * std::sqrt(0.5));
+                    // A ray that never meets the disc's plane (above the horizon of a grazing
+                    // plane) cannot be covered by it.
+                    if (s > 0) radius = std::min(radius, share * (ray * s - p).norm());
                 });
             const Vec3d centre = R * p + C;
             const Vec3d n_world = R * normal;

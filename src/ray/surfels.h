@@ -1,9 +1,10 @@
 #pragma once
 // Surfels of one input view: one oriented disc per valid depth pixel. The centre is the
 // unprojected pixel centre; the normal comes from neighbouring points on the same surface
-// (relative depth jump below a threshold), else the disc faces the camera; the radius is the
-// distance from the centre to the farthest corner of the pixel's footprint on the disc's
-// plane, so that neighbours overlap without cracks, capped at grazing angles. Depth
+// (relative depth jump below a threshold, or collinear inverse depths: sameSurfaceAlong), else
+// the disc faces the camera; the radius is the distance from the centre to the farthest corner
+// of the pixel's footprint on the disc's plane, so that neighbours overlap without cracks,
+// capped at grazing angles except on a proven plane. Depth
 // discontinuities are never bridged: each side keeps its own pixel-sized discs and the gap
 // between them stays a hole. No colour is stored: renderers sample the view's image.
 

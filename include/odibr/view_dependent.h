@@ -31,7 +31,7 @@ struct ParallaxLayer {
 struct AnalysisSettings {
     int neighbours = 10;             // nearest inputs compared with, axes within the angle
     double max_axis_angle_deg = 70;  // between the camera's axis and a neighbour's
-    int depth_steps = 32;            // along each ray, uniform in inverse depth
+    int depth_steps = 48;            // along each ray, uniform in inverse depth
     double near_factor = 0.9;        // the sweep starts at this × the pixel's own depth
     double min_texture = 0.02;       // luma σ over 5 × 5 (display-encoded) to judge a pixel
     double max_best_cost = 0.5;      // a seed's best depth matches at least this well
@@ -41,7 +41,7 @@ struct AnalysisSettings {
     // Sizes in pixels of a 256-pixel-wide image, scaled with the image's width.
     double min_region_px = 30;  // smaller seed regions are specks
     double grow_px = 10;        // seeds grow this far along their surface
-    double shrink_px = 2;       // the flag's border is pulled in by this much
+    double shrink_px = 1;       // the flag's border is pulled in by this much (grown pixels: + 1)
 };
 
 // The inputs of `cameras` (all when empty) analysed; entry i belongs to the light field's view

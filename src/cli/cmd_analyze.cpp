@@ -15,6 +15,7 @@ Subcommand addAnalyze(CLI::App& app) {
     struct Args {
         std::string light_field, out;
         std::vector<std::string> inputs;
+        AnalysisSettings settings;
     };
     auto args = std::make_shared<Args>();
     auto* sub = app.add_subcommand(
@@ -23,6 +24,19 @@ Subcommand addAnalyze(CLI::App& app) {
         ->required();
     sub->add_option("--out", args->out, "Folder for the per-camera analysis files")->required();
     sub->add_option("--inputs", args->inputs, "Analyse only these input cameras")->delimiter(',');
+    AnalysisSettings& s = args->settings;
+    sub->add_option("--neighbours", s.neighbours, "Nearest inputs each camera is compared with")
+        ->capture_default_str()
+        ->check(CLI::Range(2, 64));
+    sub->add_option("--steps", s.depth_steps, "Depths swept along each ray")
+        ->capture_default_str()
+        ->check(CLI::Range(4, 512));
+    sub->add_option("--grow", s.grow_px, "Growth of the flag along its surface (px at 256 wide)")
+        ->capture_default_str()
+        ->check(CLI::Range(0.0, 256.0));
+    sub->add_option("--shrink", s.shrink_px, "Pull-in of the flag's border (px at 256 wide)")
+        ->capture_default_str()
+        ->check(CLI::Range(0.0, 64.0));
     return {sub, [args]() {
                 const LightField lf = loadLightField(args->light_field);
                 std::vector<int> cameras;
@@ -32,7 +46,7 @@ Subcommand addAnalyze(CLI::App& app) {
                     }
                 }
                 const auto start = std::chrono::steady_clock::now();
-                const std::vector<ParallaxLayer> layers = analyzeViews(lf, cameras);
+                const std::vector<ParallaxLayer> layers = analyzeViews(lf, cameras, args->settings);
                 const double seconds =
                     std::chrono::duration<double>(std::chrono::steady_clock::now() - start).count();
                 writeParallaxLayers(args->out, lf, layers);

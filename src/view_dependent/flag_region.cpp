@@ -78,7 +78,9 @@ ParallaxLayer flagRegion(const SweepEvidence& ev, const Image& depth,
     const Grid g{ev.width, ev.height};
     const std::size_t n = std::size_t(g.w) * g.h;
     const double scale = g.w / 256.0;
-    const auto scaled = [&](double px) { return std::max(1, int(std::lround(px * scale))); };
+    const auto scaled = [&](double px) {
+        return px > 0 ? std::max(1, int(std::lround(px * scale))) : 0;
+    };
 
     std::vector<std::uint8_t> flag(n, 0);
     for (std::size_t p = 0; p < n; ++p) flag[p] = isSeed(ev, p, depth.pixels[p], settings);
@@ -119,7 +121,10 @@ ParallaxLayer flagRegion(const SweepEvidence& ev, const Image& depth,
                 continue;
             distance[q] = distance[p] + 1;
             flag[q] = 1;
-            parallax[q] = parallax[p];
+            // A pixel's own sweep, where it found a good match, knows its depth better.
+            const bool matched = ev.best_cost[q] < float(settings.max_best_cost) &&
+                                 ev.best_depth[q] > depth.pixels[q];
+            parallax[q] = matched ? ev.best_depth[q] : parallax[p];
             queue.push_back(q);
         }
     }
@@ -145,12 +150,13 @@ ParallaxLayer flagRegion(const SweepEvidence& ev, const Image& depth,
         }
     }
     // The border pulled in: a flagged pixel within `shrink` of an unflagged pixel that has
-    // depth (another surface or a frame; the image's border does not count) is dropped.
-    const int shrink = scaled(settings.shrink_px);
+    // depth (another surface or a frame; the image's border does not count) is dropped, and a
+    // grown one, which no test of its own confirmed, one pixel further.
     for (int y = 0; y < g.h; ++y) {
         for (int x = 0; x < g.w; ++x) {
             const std::size_t p = g.at(x, y);
             if (!flag[p]) continue;
+            const int shrink = scaled(settings.shrink_px) + (seed[p] ? 0 : 1);
             bool border = false;
             for (int v = std::max(0, y - shrink); v <= std::min(g.h - 1, y + shrink) && !border;
                  ++v) {

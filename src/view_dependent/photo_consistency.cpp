@@ -15,13 +15,14 @@ constexpr float kColourWeight = 4;       // of the patch means' difference in th
 constexpr float kMinCoverage = 0.8f;     // of a patch's pixels a neighbour must see
 constexpr int kMinSeeing = 2;            // neighbours that must see a point to judge it
 constexpr float kVarianceFloor = 1e-6f;  // below it a warped patch counts as flat
+constexpr double kReflectedReach = 4;    // the sweep's far end over the farthest recorded depth
 
 // Sums over the (2r + 1)² window around each pixel, clipped at the image's borders.
 void boxSum(const std::vector<float>& in, std::vector<float>& out, int w, int h,
             std::vector<float>& rows) {
     const int r = kPatchRadius;
-    rows.resize(in.size());
-    out.resize(in.size());
+    rows.resize(std::max(rows.size(), std::size_t(w) * h));
+    out.resize(std::max(out.size(), std::size_t(w) * h));
     for (int y = 0; y < h; ++y) {
         const float* src = &in[std::size_t(y) * w];
         float* dst = &rows[std::size_t(y) * w];
@@ -232,41 +233,63 @@ class PatchCoster {
         m_centre.resize(n);
     }
 
+    // Costs are computed where `wanted` is set (everywhere without it); `inverse` must be
+    // set wherever a wanted pixel's patch reaches.
     void costs(const std::vector<Neighbour>& neighbours, const std::vector<float>& inverse,
-               std::vector<float>& out) {
+               const std::vector<std::uint8_t>* wanted, std::vector<float>& out) {
         const int w = m_img.width, h = m_img.height;
         const std::size_t n = std::size_t(w) * h;
         out.assign(n * neighbours.size(), kNotJudged);
+        // Only the band of rows with points to warp, and the rows their patches reach: rows
+        // beyond hold no samples, so sums over the band alone equal sums over the image.
+        int first = h, last = -1;
+        for (int y = 0; y < h; ++y) {
+            const float* row = &inverse[std::size_t(y) * w];
+            if (std::any_of(row, row + w, [](float v) { return v > 0; })) {
+                first = std::min(first, y);
+                last = y;
+            }
+        }
+        if (last < 0) return;
+        const int band_lo = std::max(0, first - kPatchRadius);
+        const int band_hi = std::min(h, last + kPatchRadius + 1);
+        const std::size_t offset = std::size_t(band_lo) * w;
+        const std::size_t band_n = std::size_t(band_hi - band_lo) * w;
         for (std::size_t j = 0; j < neighbours.size(); ++j) {
             const Neighbour& nb = neighbours[j];
-            for (std::size_t p = 0; p < n; ++p) {
+            for (std::size_t i = 0; i < band_n; ++i) {
+                const std::size_t p = offset + i;
                 float u, v, s[4];
                 const bool seen = inverse[p] > 0 && nb.project(m_rays.ray[p], inverse[p], u, v);
                 m_centre[p] = seen;
                 if (!seen) {
-                    for (auto& plane : m_planes) plane[p] = 0;
+                    for (auto& plane : m_planes) plane[i] = 0;
                     continue;
                 }
                 nb.sample(u, v, s);
-                m_planes[0][p] = 1;
-                m_planes[1][p] = s[0];
-                m_planes[2][p] = s[0] * s[0];
-                m_planes[3][p] = s[0] * m_img.luma[p];
-                m_planes[4][p] = s[1];
-                m_planes[5][p] = s[2];
-                m_planes[6][p] = s[3];
+                m_planes[0][i] = 1;
+                m_planes[1][i] = s[0];
+                m_planes[2][i] = s[0] * s[0];
+                m_planes[3][i] = s[0] * m_img.luma[p];
+                m_planes[4][i] = s[1];
+                m_planes[5][i] = s[2];
+                m_planes[6][i] = s[3];
             }
-            for (int c = 0; c < 7; ++c) boxSum(m_planes[c], m_sums[c], w, h, m_rows);
+            for (int c = 0; c < 7; ++c) {
+                boxSum(m_planes[c], m_sums[c], w, band_hi - band_lo, m_rows);
+            }
             float* dst = &out[j * n];
-            for (int y = 0; y < h; ++y) {
+            for (int y = first; y <= last; ++y) {
                 const int count_y = windowCount(y, h);
                 for (int x = 0; x < w; ++x) {
                     const std::size_t p = std::size_t(y) * w + x;
-                    const float seen = m_sums[0][p];
-                    if (!m_centre[p] || seen < kMinCoverage * float(windowCount(x, w) * count_y))
+                    const std::size_t i = p - offset;
+                    const float seen = m_sums[0][i];
+                    if ((wanted && !(*wanted)[p]) || !m_centre[p] ||
+                        seen < kMinCoverage * float(windowCount(x, w) * count_y))
                         continue;
-                    const float sums[6] = {m_sums[1][p], m_sums[2][p], m_sums[3][p],
-                                           m_sums[4][p], m_sums[5][p], m_sums[6][p]};
+                    const float sums[6] = {m_sums[1][i], m_sums[2][i], m_sums[3][i],
+                                           m_sums[4][i], m_sums[5][i], m_sums[6][i]};
                     dst[p] = patchCost(seen, sums, m_ref, p);
                 }
             }
@@ -323,15 +346,15 @@ std::vector<int> analysisNeighbours(const std::vector<Camera>& cameras, int ref,
 }
 
 double sweepFar(const LightField& light_field, int camera) {
-    const double declared = light_field.views[camera].camera().depth_far;
-    if (declared > 0) return declared;
-    double far = 0;
+    double far = light_field.views[camera].camera().depth_far;
     for (const View& v : light_field.views) {
         for (float z : v.depth.pixels) {
             if (isValidDepth(z)) far = std::max(far, double(z));
         }
     }
-    return far;
+    // Reflected content lies as far as the path to the mirror and on to the surface, beyond
+    // any depth a camera records.
+    return kReflectedReach * far;
 }
 
 SweepEvidence sweepView(const LightField& light_field, const std::vector<AnalysisImage>& images,
@@ -353,50 +376,102 @@ SweepEvidence sweepView(const LightField& light_field, const std::vector<Analysi
     if (count < kMinSeeing) return ev;
 
     PatchCoster coster(img, patches, rays);
-    std::vector<float> inverse(n), costs, previous(n, kNotJudged), left(n, kNotJudged),
-        right(n, kNotJudged);
-    std::vector<int> best_step(n, -1);
-    std::vector<float> scratch(count);
+    std::vector<float> costs, scratch(count);
     const auto aggregated = [&](std::size_t p) {
         for (int j = 0; j < count; ++j) scratch[j] = costs[std::size_t(j) * n + p];
         return aggregate(scratch.data(), count);
     };
+    coster.costs(neighbours, rays.inverse_own, nullptr, costs);
+    for (std::size_t p = 0; p < n; ++p) {
+        if (rays.inverse_own[p] > 0) ev.own_cost[p] = aggregated(p);
+    }
 
+    // Only pixels that could become seeds are swept: textured, judged, and with an own-depth
+    // cost above the gain a seed needs (costs are never negative), which leaves out most of a
+    // Lambertian scene. Their patches reach 2 pixels further.
+    const int w = img.width, h = img.height;
+    std::vector<std::uint8_t> swept(n, 0), reached(n, 0);
+    for (std::size_t p = 0; p < n; ++p) {
+        swept[p] = rays.inverse_near[p] > 0 && ev.texture[p] >= float(settings.min_texture) &&
+                   ev.own_cost[p] < kNotJudged && ev.own_cost[p] > float(settings.min_cost_gain);
+    }
+    for (int y = 0; y < h; ++y) {
+        for (int x = 0; x < w; ++x) {
+            if (!swept[std::size_t(y) * w + x]) continue;
+            for (int v = std::max(0, y - kPatchRadius); v <= std::min(h - 1, y + kPatchRadius); ++v)
+                for (int u = std::max(0, x - kPatchRadius); u <= std::min(w - 1, x + kPatchRadius);
+                     ++u)
+                    reached[std::size_t(v) * w + u] = 1;
+        }
+    }
+    if (std::find(swept.begin(), swept.end(), 1) == swept.end()) return ev;
+
+    std::vector<float> inverse(n, 0.0f);
+    std::vector<int> best_step(n, -1);
     const int steps = std::max(2, settings.depth_steps);
     for (int k = 0; k < steps; ++k) {
         const float s = float(k) / float(steps - 1);
         for (std::size_t p = 0; p < n; ++p) {
-            inverse[p] = rays.inverse_near[p] > 0 ? inverseAt(rays, p, s) : 0.0f;
+            inverse[p] = reached[p] && rays.inverse_near[p] > 0 ? inverseAt(rays, p, s) : 0.0f;
         }
-        coster.costs(neighbours, inverse, costs);
+        coster.costs(neighbours, inverse, &swept, costs);
         for (std::size_t p = 0; p < n; ++p) {
-            if (!(inverse[p] > 0)) continue;
+            if (!swept[p]) continue;
             const float cost = aggregated(p);
             if (cost < ev.best_cost[p]) {
                 ev.best_cost[p] = cost;
                 best_step[p] = k;
-                left[p] = previous[p];
-                right[p] = kNotJudged;
-            } else if (best_step[p] == k - 1) {
-                right[p] = cost;
             }
-            previous[p] = cost;
         }
     }
-    // The minimum between steps, from a parabola through the best step and its neighbours.
+    // Refinement half a step either side of the best, at each pixel's own sweep position
+    // (pixels a patch reaches but that are not swept take a swept neighbour's), then the
+    // minimum from a parabola through the three.
+    const float step = 1.0f / float(steps - 1);
+    std::vector<float> position(n, -1.0f);
+    for (std::size_t p = 0; p < n; ++p) {
+        if (best_step[p] >= 0) position[p] = float(best_step[p]) * step;
+    }
+    for (int y = 0; y < h; ++y) {
+        for (int x = 0; x < w; ++x) {
+            const std::size_t p = std::size_t(y) * w + x;
+            if (!reached[p] || position[p] >= 0) continue;
+            for (int v = std::max(0, y - kPatchRadius);
+                 v <= std::min(h - 1, y + kPatchRadius) && position[p] < 0; ++v)
+                for (int u = std::max(0, x - kPatchRadius); u <= std::min(w - 1, x + kPatchRadius);
+                     ++u)
+                    if (best_step[std::size_t(v) * w + u] >= 0) {
+                        position[p] = float(best_step[std::size_t(v) * w + u]) * step;
+                        break;
+                    }
+        }
+    }
+    std::vector<float> half_costs[2];
+    for (int side = 0; side < 2; ++side) {
+        const float shift = (side == 0 ? -0.5f : 0.5f) * step;
+        for (std::size_t p = 0; p < n; ++p) {
+            inverse[p] = position[p] >= 0 && rays.inverse_near[p] > 0
+                             ? inverseAt(rays, p, std::clamp(position[p] + shift, 0.0f, 1.0f))
+                             : 0.0f;
+        }
+        coster.costs(neighbours, inverse, &swept, costs);
+        half_costs[side].assign(n, kNotJudged);
+        for (std::size_t p = 0; p < n; ++p) {
+            if (swept[p] && best_step[p] >= 0) half_costs[side][p] = aggregated(p);
+        }
+    }
     for (std::size_t p = 0; p < n; ++p) {
         if (best_step[p] < 0) continue;
-        float offset = 0;
-        const float l = left[p], c = ev.best_cost[p], r = right[p];
+        const float l = half_costs[0][p], c = ev.best_cost[p], r = half_costs[1][p];
+        float offset = 0;  // in half steps
         if (l < kNotJudged && r < kNotJudged && l + r - 2 * c > 1e-9f) {
-            offset = std::clamp(0.5f * (l - r) / (l + r - 2 * c), -0.5f, 0.5f);
+            offset = std::clamp(0.5f * (l - r) / (l + r - 2 * c), -1.0f, 1.0f);
+        } else if (l < c || r < c) {
+            offset = l < r ? -1.0f : 1.0f;
         }
-        const float s = std::clamp((float(best_step[p]) + offset) / float(steps - 1), 0.0f, 1.0f);
+        ev.best_cost[p] = std::min({c, l, r});
+        const float s = std::clamp(position[p] + 0.5f * offset * step, 0.0f, 1.0f);
         ev.best_depth[p] = 1.0f / inverseAt(rays, p, s);
-    }
-    coster.costs(neighbours, rays.inverse_own, costs);
-    for (std::size_t p = 0; p < n; ++p) {
-        if (rays.inverse_own[p] > 0) ev.own_cost[p] = aggregated(p);
     }
     return ev;
 }

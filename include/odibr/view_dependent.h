@@ -56,7 +56,7 @@ struct AnalysisSettings {
 // full analysis.
 [[nodiscard]] double screenView(const LightField& light_field, int camera,
                                 const AnalysisSettings& settings = {});
-constexpr double kScreeningThreshold = 0.005;
+constexpr double kScreeningThreshold = 0.01;
 
 // The analysis files of a light field in DIR: per camera with flagged pixels <Name>_vd_flag.png
 // (8-bit), <Name>_vd_depth.exr, <Name>_vd_confidence.exr and a false-colour

@@ -4,6 +4,7 @@
 
 #include <tbb/parallel_for.h>
 
+#include <algorithm>
 #include <chrono>
 #include <cstdint>
 #include <cstdlib>
@@ -82,6 +83,21 @@ std::string analysisKey(const LightField& lf, const AnalysisSettings& s) {
     return h.hex();
 }
 
+// How many nearest cameras count as a camera's neighbourhood in screening.
+constexpr int kScreeningNeighbourhood = 4;
+
+std::vector<int> nearestCameras(const std::vector<Camera>& cameras, int camera, int count) {
+    std::vector<std::pair<double, int>> by_distance;
+    for (int i = 0; i < int(cameras.size()); ++i) {
+        if (i != camera) by_distance.emplace_back((cameras[i].C - cameras[camera].C).norm(), i);
+    }
+    std::sort(by_distance.begin(), by_distance.end());
+    std::vector<int> out;
+    for (int i = 0; i < count && i < int(by_distance.size()); ++i)
+        out.push_back(by_distance[i].second);
+    return out;
+}
+
 double secondsSince(std::chrono::steady_clock::time_point start) {
     return std::chrono::duration<double>(std::chrono::steady_clock::now() - start).count();
 }
@@ -149,9 +165,18 @@ std::vector<ParallaxLayer> parallaxLayersFor(const LightField& light_field,
         tbb::parallel_for(std::size_t(0), shares.size(), [&](std::size_t c) {
             shares[c] = screenView(light_field, int(c), options.analysis);
         });
+        // A camera beside one that screening flags is analysed on weaker evidence: a mirror
+        // one camera sees, its neighbours mostly see too.
+        const std::vector<Camera> all = light_field.cameras();
         for (std::size_t c = 0; c < shares.size(); ++c) {
             r.screened.push_back(int(c));
-            if (shares[c] >= kScreeningThreshold) cameras.push_back(int(c));
+            bool beside_flagged = false;
+            for (int n : nearestCameras(all, int(c), kScreeningNeighbourhood)) {
+                beside_flagged = beside_flagged || shares[n] >= kScreeningThreshold;
+            }
+            if (shares[c] >= kScreeningThreshold ||
+                (beside_flagged && shares[c] >= kScreeningThreshold / 4))
+                cameras.push_back(int(c));
         }
         r.screening_seconds = secondsSince(start);
     } else {

@@ -520,7 +520,7 @@ double seedShareOfSample(const LightField& light_field, const std::vector<Analys
         return patchCost(sums[0], sums + 1, patches, std::size_t(y) * w + x);
     };
 
-    const int steps = std::max(2, settings.depth_steps / 2);
+    const int steps = std::max(2, settings.depth_steps / 3);
     std::vector<float> scratch(count);
     int sampled = 0, seeds = 0;
     for (int y = stride / 2; y < h; y += stride) {

@@ -162,11 +162,15 @@ if(ODIBR_BUILD_TESTS)
     ODIBR_BINARY="$<TARGET_FILE:odibr>")
   add_dependencies(odibr_tests odibr)
   include(GoogleTest)
-  # Sanitized tests run slower.
+  # Sanitized tests run slower. View-dependent analyses are cached in the build folder, not
+  # in the user's cache.
+  set(ODIBR_TEST_ENVIRONMENT "ODIBR_CACHE_DIR=${CMAKE_BINARY_DIR}/layer-cache")
   if(ODIBR_SANITIZE)
-    gtest_discover_tests(odibr_tests DISCOVERY_TIMEOUT 120 PROPERTIES TIMEOUT 1800)
+    gtest_discover_tests(odibr_tests DISCOVERY_TIMEOUT 120
+      PROPERTIES TIMEOUT 1800 ENVIRONMENT ${ODIBR_TEST_ENVIRONMENT})
   else()
-    gtest_discover_tests(odibr_tests DISCOVERY_TIMEOUT 60 PROPERTIES TIMEOUT 600)
+    gtest_discover_tests(odibr_tests DISCOVERY_TIMEOUT 60
+      PROPERTIES TIMEOUT 600 ENVIRONMENT ${ODIBR_TEST_ENVIRONMENT})
   endif()
 endif()
 

@@ -82,6 +82,7 @@ struct RenderOptions {
     // the next render or extension job; empty: defaultLayerCache(), which may be empty too
     // (no caching).
     std::filesystem::path layer_cache;
+    bool cache_layers = true;
     AnalysisSettings analysis;
 };
 

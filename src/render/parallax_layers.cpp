@@ -140,8 +140,9 @@ std::vector<ParallaxLayer> parallaxLayersFor(const LightField& light_field,
         r.flagged.assign(light_field.views.size(), 0.0);
         return layers;
     }
-    const fs::path cache_root =
-        options.layer_cache.empty() ? defaultLayerCache() : options.layer_cache;
+    const fs::path cache_root = !options.cache_layers         ? fs::path()
+                                : options.layer_cache.empty() ? defaultLayerCache()
+                                                              : options.layer_cache;
     fs::path entry;
     if (!cache_root.empty()) {
         entry = cache_root / ("layers-" + analysisKey(light_field, options.analysis) +

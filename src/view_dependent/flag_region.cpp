@@ -71,6 +71,72 @@ void dropSpecks(const Grid& g, std::vector<std::uint8_t>& seed, std::size_t min_
     }
 }
 
+// Unflagged regions that the flag encloses on the same surface (a reflection too flat to
+// judge, in the middle of a mirror) are flagged too, with the parallax depth of the nearest
+// flagged pixel, unless a pixel there is clearly Lambertian. A region that touches the image's
+// border, another surface or a pixel without depth stays as it is.
+template <typename IsLambertian>
+void fillEnclosedHoles(const Grid& g, std::vector<std::uint8_t>& flag, std::vector<float>& parallax,
+                       const Image& depth, IsLambertian&& lambertian) {
+    std::vector<std::uint8_t> visited(flag.size(), 0);
+    std::vector<std::size_t> members;
+    const int dx[4] = {1, -1, 0, 0}, dy[4] = {0, 0, 1, -1};
+    for (std::size_t start = 0; start < flag.size(); ++start) {
+        if (flag[start] || visited[start]) continue;
+        members.assign(1, start);
+        visited[start] = 1;
+        bool enclosed = true;
+        for (std::size_t i = 0; i < members.size(); ++i) {
+            const std::size_t p = members[i];
+            const int x = int(p % g.w), y = int(p / g.w);
+            if (!isValidDepth(depth.pixels[p]) || lambertian(p)) enclosed = false;
+            for (int k = 0; k < 4; ++k) {
+                if (!g.inside(x + dx[k], y + dy[k])) {
+                    enclosed = false;
+                    continue;
+                }
+                const std::size_t q = g.at(x + dx[k], y + dy[k]);
+                if (!isValidDepth(depth.pixels[q]) ||
+                    !sameSurface(depth.pixels[p], depth.pixels[q], kSameSurfaceThreshold)) {
+                    enclosed = false;
+                }
+                if (!flag[q] && !visited[q]) {
+                    visited[q] = 1;
+                    members.push_back(q);
+                }
+            }
+        }
+        if (!enclosed) continue;
+        // Inwards from the flagged ring, each pixel taking a flagged neighbour's depth.
+        std::deque<std::size_t> queue;
+        for (std::size_t p : members) {
+            const int x = int(p % g.w), y = int(p / g.w);
+            for (int k = 0; k < 4; ++k) {
+                const std::size_t q = g.at(x + dx[k], y + dy[k]);
+                if (flag[q]) {
+                    parallax[p] = parallax[q];
+                    flag[p] = 2;  // reached
+                    queue.push_back(p);
+                    break;
+                }
+            }
+        }
+        while (!queue.empty()) {
+            const std::size_t p = queue.front();
+            queue.pop_front();
+            const int x = int(p % g.w), y = int(p / g.w);
+            for (int k = 0; k < 4; ++k) {
+                const std::size_t q = g.at(x + dx[k], y + dy[k]);
+                if (flag[q]) continue;
+                parallax[q] = parallax[p];
+                flag[q] = 2;
+                queue.push_back(q);
+            }
+        }
+        for (std::size_t p : members) flag[p] = 1;
+    }
+}
+
 }  // namespace
 
 ParallaxLayer flagRegion(const SweepEvidence& ev, const Image& depth,
@@ -128,6 +194,8 @@ ParallaxLayer flagRegion(const SweepEvidence& ev, const Image& depth,
             queue.push_back(q);
         }
     }
+
+    fillEnclosedHoles(g, flag, parallax, depth, lambertian);
 
     ParallaxLayer layer;
     layer.flag = Image(g.w, g.h, 1);

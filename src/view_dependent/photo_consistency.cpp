@@ -200,7 +200,7 @@ SweepRays sweepRays(const LightField& lf, int ref, const AnalysisSettings& setti
     s.ray.resize(n);
     s.inverse_near.assign(n, 0.0f);
     s.inverse_own.assign(n, 0.0f);
-    s.inverse_far = float(1.0 / sweepFar(lf, ref));
+    s.inverse_far = float(1.0 / sweepFar(lf));
     for (int y = 0; y < cam.height; ++y) {
         for (int x = 0; x < cam.width; ++x) {
             const std::size_t p = std::size_t(y) * cam.width + x;
@@ -345,8 +345,8 @@ std::vector<int> analysisNeighbours(const std::vector<Camera>& cameras, int ref,
     return out;
 }
 
-double sweepFar(const LightField& light_field, int camera) {
-    double far = light_field.views[camera].camera().depth_far;
+double sweepFar(const LightField& light_field) {
+    double far = 0;  // declared ranges are often loose: what the inputs record counts
     for (const View& v : light_field.views) {
         for (float z : v.depth.pixels) {
             if (isValidDepth(z)) far = std::max(far, double(z));

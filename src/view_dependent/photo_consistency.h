@@ -25,9 +25,8 @@ struct AnalysisImage {
 [[nodiscard]] std::vector<int> analysisNeighbours(const std::vector<Camera>& cameras, int ref,
                                                   const AnalysisSettings& settings);
 
-// The farthest depth a sweep reaches for a camera: its declared far range, else the farthest
-// depth any input records.
-[[nodiscard]] double sweepFar(const LightField& light_field, int camera);
+// The farthest depth a sweep reaches: a multiple of the farthest depth any input records.
+[[nodiscard]] double sweepFar(const LightField& light_field);
 
 constexpr float kNotJudged = 1e30f;
 

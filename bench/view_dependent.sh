@@ -57,12 +57,12 @@ lines = [f"# View-dependent layer: framed mirror, icosphere:2:0.4, {cameras} inp
          f"- auto render: screening {report['screening_seconds']:.2f} s, analysis of {report['analysed_inputs']} inputs {report['analysis_seconds']:.2f} s",
          f"- wall time for all gt views: off {off_s:.2f} s, auto (analysis included) {auto_s:.2f} s "
          f"({auto_s / off_s:.2f}×), analysis reused {layers_s:.2f} s ({layers_s / off_s:.2f}×)", "",
-         "| view | off | auto | Δ auto | layers reused | depth p95 off | depth p95 auto |",
-         "| --- | --- | --- | --- | --- | --- | --- |"]
+         "| view | off | auto | Δ auto | layers reused | depth median off | depth median auto | depth p95 off | depth p95 auto |",
+         "| --- | --- | --- | --- | --- | --- | --- | --- | --- |"]
 for name in off:
     o, a, l = off[name], auto[name], layers[name]
     lines.append(f"| {name} | {o['psnr_valid']:.3f} | {a['psnr_valid']:.3f} | {a['psnr_valid'] - o['psnr_valid']:+.3f} | "
-                 f"{l['psnr_valid']:.3f} | {o.get('depth_p95', float('nan')):.5f} | {a.get('depth_p95', float('nan')):.5f} |")
+                 f"{l['psnr_valid']:.3f} | {o['depth_rel_median']:.5f} | {a['depth_rel_median']:.5f} | {o['depth_rel_p95']:.5f} | {a['depth_rel_p95']:.5f} |")
 open(md, "w").write("\n".join(lines) + "\n")
 PY
 

@@ -141,6 +141,9 @@ struct Player::Impl {
         RenderOptions options;
         options.method = settings.forward_warp ? Method::Warp : Method::Ray;
         options.blend = settings.blend;
+        // The extension views already show reflections where they belong; a parallax analysis
+        // of every new selection of nearest views would cost each frame more than it renders.
+        options.view_dependent = ViewDependent::Off;
         renderer = makeRenderer(frame, options, {});
     }
 };

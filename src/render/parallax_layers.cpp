@@ -28,6 +28,7 @@ constexpr std::uint64_t kAnalysisVersion = 1;
 class ContentHash {
   public:
     void add(const void* data, std::size_t bytes) {
+        if (bytes == 0) return mix(0);
         const auto* p = static_cast<const unsigned char*>(data);
         std::size_t i = 0;
         for (; i + 8 <= bytes; i += 8) {
@@ -36,7 +37,7 @@ class ContentHash {
             mix(word);
         }
         std::uint64_t tail = 0;
-        std::memcpy(&tail, p + i, bytes - i);
+        if (bytes > i) std::memcpy(&tail, p + i, bytes - i);
         mix(tail ^ (std::uint64_t(bytes) << 56));
     }
     void add(double v) { add(&v, sizeof v); }

@@ -4,6 +4,10 @@
 #include <gtest/gtest.h>
 
 #include <cmath>
+#include <set>
+#include <variant>
+
+#include <tbb/parallel_for.h>
 
 #include "odibr/camera_json.h"
 #include "odibr/error.h"
@@ -300,6 +304,53 @@ TEST(Synth, DeepSceneSpansTenCentimetresToAKilometre) {
     EXPECT_NEAR(depth.at(16, 16), 0.1, 1e-7);
     renderView(deep, perspective(33, 33, 60, Vec3d::Zero(), -Vec3d::UnitX()), 1, color, depth);
     EXPECT_NEAR(depth.at(16, 16), 1000.0, 1e-3);
+}
+
+// The middle of a rod of the thin scene: a vertical cylinder or a wire (a box).
+Vec3d middleOfRod(const Shape& shape) {
+    if (const auto* cylinder = std::get_if<Cylinder>(&shape)) {
+        return cylinder->base + cylinder->height / 2 * Vec3d::UnitZ();
+    }
+    const Box& wire = std::get<Box>(shape);
+    return (wire.lo + wire.hi) / 2;
+}
+
+// Every rig camera that looks towards a rod of the thin scene (its middle within 45° of the
+// camera's axis) sees some of it: no rod hides behind another object from a whole direction.
+TEST(Synth, ThinSceneRodsAreSeenByTheRigCamerasFacingThem) {
+    const SynthScene thin = makeScene("thin");
+    CameraSettings settings;
+    settings.width = settings.height = 128;
+    settings.fov_deg = 100;
+    const std::vector<Camera> rig = makeRig(parseRigSpec("icosphere:2:0.4"), settings);
+    // A 4 × 4 grid of rays per pixel: the thinnest rods, about 0.25 px wide here, meet some.
+    std::vector<std::set<const SynthObject*>> seen(rig.size());
+    tbb::parallel_for(std::size_t(0), rig.size(), [&](std::size_t c) {
+        for (int row = 0; row < settings.height; ++row) {
+            for (int col = 0; col < settings.width; ++col) {
+                for (int k = 0; k < 16; ++k) {
+                    const Vec2d px(col + (k % 4 + 0.5) / 4, row + (k / 4 + 0.5) / 4);
+                    const auto hit = thin.intersect(rig[c].C, rig[c].rayDirection(px));
+                    if (hit) seen[c].insert(hit->object);
+                }
+            }
+        }
+    });
+    int rods = 0;
+    for (const SynthObject& object : thin.objects) {
+        if (object.name.rfind("rod ", 0) != 0) continue;
+        ++rods;
+        const Vec3d middle = middleOfRod(object.shape);
+        int facing = 0;
+        for (std::size_t c = 0; c < rig.size(); ++c) {
+            const Vec3d towards = (middle - rig[c].C).normalized();
+            if (towards.dot(rig[c].axis()) < std::cos(radians(45))) continue;
+            ++facing;
+            EXPECT_TRUE(seen[c].count(&object)) << object.name << " from " << rig[c].name;
+        }
+        EXPECT_GE(facing, 1) << object.name;
+    }
+    EXPECT_GT(rods, 0);
 }
 
 TEST(Synth, RenderingIsDeterministicAndSamplesAverage) {

@@ -114,6 +114,13 @@ struct SynthScene {
 //           Lambertian frame (a board 1.5 mm behind it); its focus is the mirror's centre
 //   deep    small spheres 0.5 m from the centre (0.1 m from a 0.4 m rig), objects at 2, 10,
 //           50 and 200 m and a sky sphere at 1000 m
+//   thin    a closed room (walls 4.6–5.5 m away) holding, in each of the four horizontal
+//           directions, six floor-to-ceiling rods (cylinders) and one horizontal wire (a box)
+//           at 1, 2 and 4 m from the centre, 0.5–3 px wide in a 256 px, 100° view there, each
+//           rod of one saturated colour in front of muted checker, stripe and noise walls and
+//           two screens (1.6 and 2.6 m away); rods are named "rod <direction> ...". Ambient 1
+//           (shade = albedo), so a pixel's colour mixes a rod's and its background's in
+//           proportion to the rod's coverage of the pixel
 [[nodiscard]] std::vector<std::string> sceneNames();
 [[nodiscard]] SynthScene makeScene(const std::string& name);  // odibr::Error on unknown names
 

@@ -53,7 +53,8 @@ int runSynth(const SynthArgs& args) {
 Subcommand addSynth(CLI::App& app) {
     auto* sub = app.add_subcommand("synth", "Render an exact synthetic light field with gt views");
     auto args = std::make_shared<SynthArgs>();
-    sub->add_option("--scene", args->scene, "Scene: plane | room | mirror | deep")->required();
+    sub->add_option("--scene", args->scene, "Scene: plane | room | mirror | deep | thin")
+        ->required();
     sub->add_option("--rig", args->rig, "Rig spec, e.g. icosphere:2:0.4 (see odibr rig)")
         ->required();
     sub->add_option("--res", args->res, "Resolution: N or WxH (erp N: Nx(N/2))")->required();

@@ -3,6 +3,8 @@
 // at a few pixels' scale in a typical view.
 
 #include <cmath>
+#include <sstream>
+#include <vector>
 
 #include "odibr/error.h"
 #include "odibr/synth.h"
@@ -143,10 +145,138 @@ SynthScene deepScene() {
     return s;
 }
 
+// Thin structures: rods and wires of 0.5–3 px in the views the scene is made for, 256 px wide
+// with a 100° field of view. The diameter that spans `px` pixels at planar depth `depth` in
+// such a view's centre:
+double thinDiameter(double px, double depth) {
+    const double focal_px = 128 / std::tan(radians(50));
+    return px * depth / focal_px;
+}
+
+std::string number(double value) {
+    std::ostringstream text;
+    text << value;
+    return text.str();
+}
+
+struct RodSpec {
+    double depth, lateral, px;  // along the heading, to its left, width in the view
+    Vec3d colour;
+};
+struct WireSpec {
+    double depth, height, half_span, px;
+    Vec3d colour;
+};
+// One quarter of the room: a view along `forward` from the origin sees its rods and wire, each
+// within 35° of its axis, and the neighbouring views see none of them.
+struct Heading {
+    std::string name;
+    Vec3d forward;
+    std::vector<RodSpec> rods;
+    WireSpec wire;
+};
+
+SynthScene thinScene() {
+    SynthScene s;
+    s.name = "thin";
+    // Shade = albedo: a pixel's colour mixes a rod's single colour with what lies behind it in
+    // proportion to the rod's coverage of the pixel.
+    s.ambient = 1;
+    const double floor = -1.5, ceiling = 1.5, e = 0.01;
+    const double front = 5, back = -4.8, left = 5.5, right = -4.6;
+    // Muted backgrounds, each wall at its own distance and with its own pattern.
+    const Vec2d xy_lo(back - e, right - e), xy_hi(front + e, left + e);
+    const Vec2d yz_lo(right - e, floor - e), yz_hi(left + e, ceiling + e);
+    const Vec2d zx_lo(floor - e, back - e), zx_hi(ceiling + e, front + e);
+    add(s, "floor", axisQuad(2, floor, xy_lo, xy_hi),
+        checker({0.45, 0.42, 0.4}, {0.25, 0.24, 0.23}, 0.5));
+    add(s, "ceiling", axisQuad(2, ceiling, xy_lo, xy_hi),
+        noise({0.6, 0.6, 0.6}, {0.8, 0.8, 0.8}, 1.0, 2));
+    // Vertical stripes behind vertical rods: silhouettes against texture edges.
+    add(s, "front wall", axisQuad(0, front, yz_lo, yz_hi),
+        stripes({0.35, 0.35, 0.38}, {0.7, 0.68, 0.62}, 0.3, Vec3d::UnitY()));
+    add(s, "back wall", axisQuad(0, back, yz_lo, yz_hi),
+        checker({0.3, 0.3, 0.3}, {0.65, 0.65, 0.6}, 0.25));
+    add(s, "left wall", axisQuad(1, left, zx_lo, zx_hi),
+        noise({0.25, 0.27, 0.3}, {0.75, 0.73, 0.7}, 0.2, 3));
+    add(s, "right wall", axisQuad(1, right, zx_lo, zx_hi),
+        stripes({0.4, 0.38, 0.35}, {0.72, 0.72, 0.75}, 0.15, Vec3d::UnitZ()));
+    // Near screens behind some rods: backgrounds 0.6 m behind them that end along the rod.
+    add(s, "front screen", axisQuad(0, 1.6, {0.3, -0.8}, {1.0, 0.8}),
+        noise({0.3, 0.3, 0.3}, {0.7, 0.7, 0.7}, 0.05, 2));
+    add(s, "right screen", axisQuad(1, -2.6, {-0.8, -0.45}, {0.8, 0.6}),
+        checker({0.35, 0.35, 0.4}, {0.7, 0.7, 0.65}, 0.08));
+
+    // Saturated colours, far from every background's.
+    const Vec3d red(0.85, 0.05, 0.05), green(0.05, 0.7, 0.1), blue(0.1, 0.15, 0.9);
+    const Vec3d yellow(0.9, 0.8, 0.05), magenta(0.8, 0.05, 0.75), cyan(0.05, 0.75, 0.8);
+    const Vec3d orange(0.95, 0.4, 0.02);
+    // Every depth has rods from 0.5 to 3 px over the four headings.
+    const std::vector<Heading> headings = {
+        {"front",
+         Vec3d::UnitX(),
+         {{1, -0.55, 0.5, red},
+          {1, 0.45, 2, cyan},
+          {2, -0.3, 1, yellow},
+          {2, -1.4, 3, blue},
+          {4, 0.2, 1.5, magenta},
+          {4, -1.6, 0.75, green}},
+         {2, 0.45, 1.4, 1, orange}},
+        {"left",
+         Vec3d::UnitY(),
+         {{1, 0.3, 1, magenta},
+          {1, -0.5, 3, yellow},
+          {2, 0.9, 0.5, green},
+          {2, -0.2, 1.5, red},
+          {4, -1.5, 2, cyan},
+          {4, 0.6, 1, blue}},
+         {1, -0.3, 0.7, 1.5, orange}},
+        {"back",
+         -Vec3d::UnitX(),
+         {{1, 0.0, 0.75, green},
+          {1, 0.6, 1.5, blue},
+          {2, 0.3, 2, magenta},
+          {2, -0.9, 0.75, red},
+          {4, -0.6, 3, yellow},
+          {4, 1.4, 0.5, cyan}},
+         {4, 0.8, 2.8, 2, orange}},
+        {"right",
+         -Vec3d::UnitY(),
+         {{1, -0.35, 0.5, cyan},
+          {1, 0.5, 1.25, red},
+          {2, 0.0, 2.5, green},
+          {2, -1.1, 1.25, magenta},
+          {4, 1.8, 1, yellow},
+          {4, -1.9, 2.5, blue}},
+         {2, 0.7, 1.4, 0.75, orange}},
+    };
+    const auto constant = [](const Vec3d& colour) {
+        return texture(Pattern::Constant, colour, colour, 1);
+    };
+    for (const Heading& h : headings) {
+        const Vec3d lateral = Vec3d::UnitZ().cross(h.forward);
+        for (const RodSpec& rod : h.rods) {
+            const Vec3d foot =
+                rod.depth * h.forward + rod.lateral * lateral + floor * Vec3d::UnitZ();
+            // Just short of the ceiling: a cap flush with it would tie with the ceiling.
+            add(s, "rod " + h.name + " " + number(rod.depth) + " m " + number(rod.px) + " px",
+                Cylinder{foot, thinDiameter(rod.px, rod.depth) / 2, ceiling - floor - e},
+                constant(rod.colour));
+        }
+        const WireSpec& w = h.wire;
+        const double thickness = thinDiameter(w.px, w.depth);
+        const Vec3d size = thickness * (h.forward.cwiseAbs() + Vec3d::UnitZ()) +
+                           2 * w.half_span * lateral.cwiseAbs();
+        add(s, "rod " + h.name + " wire " + number(w.depth) + " m " + number(w.px) + " px",
+            boxAround(w.depth * h.forward + w.height * Vec3d::UnitZ(), size), constant(w.colour));
+    }
+    return s;
+}
+
 }  // namespace
 
 std::vector<std::string> sceneNames() {
-    return {"plane", "room", "mirror", "deep"};
+    return {"plane", "room", "mirror", "deep", "thin"};
 }
 
 SynthScene makeScene(const std::string& name) {
@@ -154,7 +284,8 @@ SynthScene makeScene(const std::string& name) {
     if (name == "room") return roomScene();
     if (name == "mirror") return mirrorScene();
     if (name == "deep") return deepScene();
-    throw Error("", "scene", name, "unknown scene; expected plane, room, mirror or deep");
+    if (name == "thin") return thinScene();
+    throw Error("", "scene", name, "unknown scene; expected plane, room, mirror, deep or thin");
 }
 
 }  // namespace odibr

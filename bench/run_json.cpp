@@ -9,12 +9,14 @@ namespace odibr::bench {
 namespace {
 
 // The figures of odibr eval the bench reports.
-constexpr std::array<FigureKey, 5> kReported = {{
+constexpr std::array<FigureKey, 7> kReported = {{
     {"psnr", &ViewFigures::psnr},
     {"psnr_valid", &ViewFigures::psnr_valid},
     {"hole_fraction", &ViewFigures::hole_fraction},
     {"ssim", &ViewFigures::ssim},
     {"depth_rel_median", &ViewFigures::depth_rel_median},
+    {"psnr_edge", &ViewFigures::psnr_edge},
+    {"psnr_smooth", &ViewFigures::psnr_smooth},
 }};
 
 nlohmann::json meanStdJson(const MeanStd& m) {
@@ -38,6 +40,7 @@ nlohmann::json viewJson(const ViewRun& v) {
 void addRayJson(nlohmann::json& j, const SettingRun& run) {
     j["trace_seconds_per_view"] = jsonNumber(run.traceSecondsPerView());
     j["edge_samples"] = run.setting.edge_samples;
+    j["edge_subdivision"] = run.setting.edge_subdivision;
     j["rays"] = run.rays;
     j["queries"] = run.queries;
     j["active_cameras_per_ray"] = run.activeCamerasPerRay();

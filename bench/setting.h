@@ -13,8 +13,9 @@ namespace odibr::bench {
 // Text form: METHOD[:FALLOFF[:RADIUS[:OPTION]...]] with METHOD ray or warp, FALLOFF gaussian or
 // linear, RADIUS auto, metres ("0.15") or a multiple of the rig's median camera spacing
 // ("0.75x"), and OPTIONs nearest | four | hybrid (warp rounding), edge=N (ray: N × N colour
-// rays on depth edges) and inputs=N (per view, the N inputs that look most nearly its way).
-// Defaults: gaussian, auto, hybrid, edge=3, all inputs.
+// rays on depth edges), sub=S (ray: the edge band as S × S sub-pixels) and inputs=N (per view, the
+// N inputs that look most nearly its way). Defaults: gaussian, auto, hybrid, edge=3, sub=2, all
+// inputs.
 struct Setting {
     std::string method = "ray";
     Falloff falloff = Falloff::Gaussian;
@@ -22,6 +23,7 @@ struct Setting {
     double radius_factor = 0;  // × median spacing
     Rounding rounding = Rounding::Hybrid;
     int edge_samples = 3;
+    int edge_subdivision = 2;
     std::size_t inputs = 0;  // 0 = all
 
     [[nodiscard]] bool isRay() const { return method == "ray"; }

@@ -451,7 +451,8 @@ constexpr const char* kRendererDoc =
 
 method: "ray" (surfels) or "warp" (forward warping); falloff: "gaussian" or "linear";
 radius: None or "auto" to choose the disk radius, else metres; zband: relative depth band
-that blends with the nearest sample; edge_samples: n x n colour rays on depth edges (ray);
+that blends with the nearest sample; edge_samples: n x n colour rays on depth edges (ray); edge_subdivision: the depth-edge band as
+s x s sub-pixels (ray, 1 = pixel scale);
 rounding: "hybrid", "nearest" or "four" (warp); inpaint: "none" or "depth"; fix_edges:
 recolour input pixels across depth edges first; threads: worker threads (0 = all cores);
 max_memory: surfel-scene budget in bytes (None = the default share of memory).
@@ -465,8 +466,9 @@ void bindRenderer(py::module_& m) {
     py::class_<PyRenderer>(m, "Renderer", kRendererDoc)
         .def(py::init([](const LightFieldHandle& light_field, const std::string& method,
                          const std::string& falloff, const py::object& radius, float zband,
-                         int edge_samples, const std::string& rounding, const std::string& inpaint,
-                         bool fix_edges, int threads, std::optional<std::size_t> max_memory,
+                         int edge_samples, int edge_subdivision, const std::string& rounding,
+                         const std::string& inpaint, bool fix_edges, int threads,
+                         std::optional<std::size_t> max_memory,
                          const std::vector<CameraEntry>& views) {
                  RenderOptions o;
                  o.method = parsed(methodFromName(method), "method", method, "ray or warp");
@@ -475,6 +477,7 @@ void bindRenderer(py::module_& m) {
                  o.blend.window.radius = radiusOf(radius);
                  o.blend.zband = zband;
                  o.edge_samples_per_axis = edge_samples;
+                 o.edge_subdivision = edge_subdivision;
                  o.rounding = parsed(roundingFromName(rounding), "rounding", rounding,
                                      "hybrid, nearest or four");
                  o.inpaint = parsed(inpaintFromName(inpaint), "inpaint", inpaint, "none or depth");
@@ -487,8 +490,8 @@ void bindRenderer(py::module_& m) {
              py::arg("light_field"), py::kw_only(), py::arg("method") = "ray",
              py::arg("falloff") = "gaussian", py::arg("radius") = py::none(),
              py::arg("zband") = kDefaultZBand, py::arg("edge_samples") = 3,
-             py::arg("rounding") = "hybrid", py::arg("inpaint") = "none",
-             py::arg("fix_edges") = false, py::arg("threads") = 0,
+             py::arg("edge_subdivision") = 2, py::arg("rounding") = "hybrid",
+             py::arg("inpaint") = "none", py::arg("fix_edges") = false, py::arg("threads") = 0,
              py::arg("max_memory") = py::none(), py::arg("views") = std::vector<CameraEntry>{})
         .def(
             "render",

@@ -519,9 +519,9 @@ TEST(EvalCli, ReportsEveryMetricAndWritesPictures) {
     const EvalScene scene;
     const test::ScratchDir out("eval-out");
     const fs::path json = out / "eval.json", pictures = out / "pictures";
-    const auto run = test::runOdibr("eval " + scene.pred.path().string() + " " +
-                                    scene.gt.path().string() + " --json " + json.string() +
-                                    " --heatmap --histogram --out " + pictures.string());
+    const auto run = test::runOdibr(
+        "eval " + scene.pred.path().string() + " " + scene.gt.path().string() + " --json " +
+        json.string() + " --heatmap --histogram --edge-mask --out " + pictures.string());
     ASSERT_EQ(run.exit_code, 0) << run.err;
     const auto report = nlohmann::json::parse(test::readText(json));
     ASSERT_EQ(report["views"].size(), 2u);
@@ -541,6 +541,9 @@ TEST(EvalCli, ReportsEveryMetricAndWritesPictures) {
     EXPECT_TRUE(p["ws_psnr"].is_null());
     EXPECT_NEAR(p["depth_rel_median"].get<double>(), 0.02, 1e-6);
     EXPECT_NEAR(p["depth_rel_p95"].get<double>(), 0.02, 1e-6);
+    // The same error of 6 inside and outside P's edge band.
+    EXPECT_NEAR(p["psnr_edge"].get<double>(), 32.5680, 0.005);
+    EXPECT_NEAR(p["psnr_smooth"].get<double>(), 32.5680, 0.005);
 
     // E: off by 3 everywhere: psnr = ws_psnr = 20 log10(85) = 38.5884 dB; no depth to compare.
     EXPECT_NEAR(e["psnr"].get<double>(), 38.5884, 0.005);
@@ -550,6 +553,8 @@ TEST(EvalCli, ReportsEveryMetricAndWritesPictures) {
     EXPECT_TRUE(e["ssim"].is_number());
     EXPECT_TRUE(e["depth_rel_median"].is_null());
     EXPECT_TRUE(e["depth_rel_p95"].is_null());
+    EXPECT_FALSE(e.contains("psnr_edge"));  // no truth depth: no band
+    EXPECT_FALSE(e.contains("psnr_smooth"));
 
     // Means over the views where a figure is defined.
     const auto& mean = report["mean"];
@@ -560,19 +565,30 @@ TEST(EvalCli, ReportsEveryMetricAndWritesPictures) {
     EXPECT_EQ(mean["ws_psnr"], e["ws_psnr"]);
     EXPECT_EQ(mean["depth_rel_median"], p["depth_rel_median"]);
     EXPECT_EQ(mean["depth_rel_p95"], p["depth_rel_p95"]);
+    EXPECT_EQ(mean["psnr_edge"], p["psnr_edge"]);
     for (const char* key : {"psnr", "psnr_valid", "hole_fraction", "ssim", "ws_psnr",
-                            "depth_rel_median", "depth_rel_p95"}) {
+                            "depth_rel_median", "depth_rel_p95", "psnr_edge", "psnr_smooth"}) {
         EXPECT_TRUE(mean.contains(key)) << key;
         EXPECT_TRUE(p.contains(key)) << key;
     }
 
     EXPECT_NE(run.out.find("ssim"), std::string::npos);
     EXPECT_NE(run.out.find("ws_psnr"), std::string::npos);
+    EXPECT_NE(run.out.find("psnr_edge"), std::string::npos);
 
-    // The pictures, in --out only.
+    // The pictures, in --out only; an edge band only where the truth has depth.
     EXPECT_EQ(filesIn(pictures),
               (std::vector<std::string>{"E_error.png", "E_error_hist.csv", "E_error_hist.png",
-                                        "P_error.png", "P_error_hist.csv", "P_error_hist.png"}));
+                                        "P_edge_band.png", "P_error.png", "P_error_hist.csv",
+                                        "P_error_hist.png"}));
+    const StoredImage band_image = readImageFile(pictures / "P_edge_band.png");
+    const std::vector<std::uint8_t> band =
+        depthEdgeBand(readImageFile(scene.gt / "P_depth.exr").image);
+    ASSERT_EQ(band_image.image.pixelCount(), band.size());
+    for (std::size_t i = 0; i < band.size(); ++i) {
+        ASSERT_EQ(band_image.image.pixels[i * band_image.image.channels] > 0.5f, bool(band[i]))
+            << i;
+    }
     EXPECT_FALSE(fs::exists(scene.pred / "P_error.png"));
     const StoredImage heat = readImageFile(pictures / "P_error.png");
     ASSERT_EQ(heat.image.width, EvalScene::kPw);
@@ -657,6 +673,52 @@ TEST(EvalCli, BadViewFileFailsBeforeWritingPictures) {
     EXPECT_EQ(run.exit_code, 2);
     EXPECT_NE(run.err.find("E.png"), std::string::npos) << run.err;
     EXPECT_TRUE(filesIn(out.path()).empty());
+}
+
+TEST(EdgeBand, MarksBothSidesOfAJumpAndOfAValidityChange) {
+    // Columns 0-3 at 2 m, 4-7 at 2.2 m (a 10 % jump); row 5 has no depth from column 6 on.
+    const int w = 8, h = 6;
+    Image depth(w, h, 1);
+    for (int y = 0; y < h; ++y) {
+        for (int x = 0; x < w; ++x) depth.at(x, y) = x < 4 ? 2.0f : 2.2f;
+    }
+    depth.at(6, 5) = 0, depth.at(7, 5) = 0;
+    const std::vector<std::uint8_t> band = depthEdgeBand(depth);
+    for (int y = 0; y < h; ++y) {
+        for (int x = 0; x < w; ++x) {
+            const bool step = x == 3 || x == 4;
+            const bool missing = y >= 4 && x >= 5;  // 3 × 3 neighbours of the invalid pixels
+            EXPECT_EQ(band[std::size_t(y) * w + x], step || missing) << x << "," << y;
+        }
+    }
+    // A slope of 4 % per pixel (in x) is no edge.
+    for (int y = 0; y < h; ++y) {
+        for (int x = 0; x < w; ++x) depth.at(x, y) = 2.0f * std::pow(1.04f, float(x));
+    }
+    const std::vector<std::uint8_t> slope = depthEdgeBand(depth);
+    EXPECT_EQ(std::count(slope.begin(), slope.end(), 1), 0);
+}
+
+TEST(EdgeBand, SplitsPsnrValidIntoTheBandAndTheRest) {
+    const int w = 8, h = 6;
+    Film film(w, h);
+    View truth;
+    truth.entry = entryOf("P", Projection::Perspective, w, h);
+    truth.depth = Image(w, h, 1);
+    for (int y = 0; y < h; ++y) {
+        for (int x = 0; x < w; ++x) truth.depth.at(x, y) = x < 4 ? 1.0f : 3.0f;
+    }
+    film.depth = truth.depth;
+    // Errors of 10 codes in the band (columns 3 and 4), of 2 outside it.
+    film.rgb = srgbDecoded(greyImage(w, h, [](int x, int) { return x == 3 || x == 4 ? 100 : 92; }));
+    truth.color = srgbDecoded(greyImage(w, h, [](int, int) { return 90; }));
+    film.holes[0] = 1;  // a hole outside the band: left out of psnr_smooth
+    const ViewFigures v = evaluateFilm(film, truth);
+    EXPECT_NEAR(v.psnr_edge, 10 * std::log10(255.0 * 255.0 / 100.0), 1e-9);
+    EXPECT_NEAR(v.psnr_smooth, 10 * std::log10(255.0 * 255.0 / 4.0), 1e-9);
+    truth.depth = Image();  // no truth depth: no band figures
+    EXPECT_TRUE(std::isnan(evaluateFilm(film, truth).psnr_edge));
+    EXPECT_TRUE(std::isnan(evaluateFilm(film, truth).psnr_smooth));
 }
 
 }  // namespace

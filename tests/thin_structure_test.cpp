@@ -6,7 +6,6 @@
 #include <algorithm>
 #include <cmath>
 #include <cstdio>
-#include <iterator>
 #include <string>
 
 #include "odibr/lightfield.h"
@@ -35,25 +34,6 @@ CameraSettings thinViewSettings() {
 constexpr double kJudgedWidthPx = 1.0;
 constexpr double kCoverageTolerance = 0.2;
 
-// Rods of 1 px or more that the ray renderer draws with more than 20 % too little coverage
-// today: for these the test requires only that they show (coverage above 0), and it says when
-// one comes within 20 %, so that it can leave the list.
-struct ViewRod {
-    const char* view;
-    const char* rod;
-};
-constexpr ViewRod kShortToday[] = {
-    {"A_front", "rod front 2 m 1 px"},    {"A_front", "rod front wire 2 m 1 px"},
-    {"A_left", "rod left 1 m 1 px"},      {"A_left", "rod left 4 m 2 px"},
-    {"A_back", "rod back 1 m 1.5 px"},    {"A_right", "rod right 1 m 1.25 px"},
-    {"A_right", "rod right 2 m 1.25 px"},
-};
-
-bool shortToday(const std::string& view, const std::string& rod) {
-    return std::any_of(std::begin(kShortToday), std::end(kShortToday),
-                       [&](const ViewRod& r) { return view == r.view && rod == r.rod; });
-}
-
 TEST(ThinStructures, RodsOfAPixelOrMoreKeepTheirCoverageInTheRayRenderer) {
     const SynthScene scene = makeScene("thin");
     const CameraSettings settings = thinViewSettings();
@@ -80,17 +60,11 @@ TEST(ThinStructures, RodsOfAPixelOrMoreKeepTheirCoverageInTheRayRenderer) {
             const double ratio = rod.rendered / rod.truth;
             const bool judge = rod.widthPx() >= kJudgedWidthPx;
             const bool within = std::abs(ratio - 1) <= kCoverageTolerance;
-            const bool known_short = judge && shortToday(name, rod.name);
             std::printf("  %-26s %5.2f %8.1f %8.1f %6.3f%s\n", rod.name.c_str(), rod.widthPx(),
-                        rod.truth, rod.rendered, ratio,
-                        !judge         ? "  (thinner than 1 px)"
-                        : !known_short ? ""
-                        : within       ? "  (short today, now within 20 %)"
-                                       : "  (short today)");
+                        rod.truth, rod.rendered, ratio, judge ? "" : "  (thinner than 1 px)");
             if (!judge) continue;
             ++judged;
             EXPECT_GT(rod.rendered, 0) << name << ": " << rod.name;
-            if (known_short) continue;
             EXPECT_TRUE(within) << name << ": " << rod.name << ", " << rod.widthPx()
                                 << " px wide, true coverage " << rod.truth << " px, rendered "
                                 << rod.rendered << " px";

@@ -29,6 +29,10 @@ struct ViewFigures {
     double ws_psnr = std::nan("");           // equirectangular views
     double depth_rel_median = std::nan("");  // where the render and the truth have depth
     double depth_rel_p95 = std::nan("");
+    // Holes excluded, split by the truth's depth-edge band (depthEdgeBand); only where the
+    // truth has depth.
+    double psnr_edge = std::nan("");
+    double psnr_smooth = std::nan("");
 };
 
 // Each figure with its report key, in report order.
@@ -36,7 +40,7 @@ struct FigureKey {
     const char* key;
     double ViewFigures::*member;
 };
-inline constexpr std::array<FigureKey, 7> kFigureKeys = {{
+inline constexpr std::array<FigureKey, 9> kFigureKeys = {{
     {"psnr", &ViewFigures::psnr},
     {"psnr_valid", &ViewFigures::psnr_valid},
     {"hole_fraction", &ViewFigures::hole_fraction},
@@ -44,6 +48,8 @@ inline constexpr std::array<FigureKey, 7> kFigureKeys = {{
     {"ws_psnr", &ViewFigures::ws_psnr},
     {"depth_rel_median", &ViewFigures::depth_rel_median},
     {"depth_rel_p95", &ViewFigures::depth_rel_p95},
+    {"psnr_edge", &ViewFigures::psnr_edge},
+    {"psnr_smooth", &ViewFigures::psnr_smooth},
 }};
 
 // The colour of a rendered view and of its truth as the figures compare them: sRGB-encoded
@@ -56,11 +62,13 @@ struct EncodedPair {
 [[nodiscard]] EncodedPair encodedPair(const Image& rendered, const Image& truth,
                                       std::vector<std::uint8_t> holes);
 
-// Every figure of one view; `depth` is the depth error measured beside it (default: none).
+// Every figure of one view; `depth` is the depth error measured beside it and `edge_band` the
+// truth's depth-edge band (defaults: none, so those figures stay NaN).
 [[nodiscard]] ViewFigures evaluateView(const EncodedPair& pair, const Camera& camera,
-                                       const DepthError& depth = {});
-// The same for a film against a ground-truth view held in memory, depth included when both
-// have it. Throws odibr::Error when their sizes differ.
+                                       const DepthError& depth = {},
+                                       const std::vector<std::uint8_t>& edge_band = {});
+// The same for a film against a ground-truth view held in memory, depth error included when
+// both have depth, the edge band when the truth has. Throws odibr::Error when their sizes differ.
 [[nodiscard]] ViewFigures evaluateFilm(const Film& film, const View& truth);
 
 // Per figure, the mean over the views where it is defined (NaN where it is nowhere).

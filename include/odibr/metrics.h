@@ -104,6 +104,17 @@ struct DepthError {
 [[nodiscard]] DepthError depthError(const Image& prediction, const Image& reference,
                                     const std::vector<std::uint8_t>& holes = {});
 
+// --- Depth-edge band (edge_band.cpp) ----------------------------------------------------------
+
+// Relative depth jump between 3 × 3 neighbours that makes both of them depth-edge pixels.
+constexpr double kEdgeBandJump = 0.05;
+
+// The pixels of a ground-truth depth map (one channel) around its depth edges: a pixel is in
+// the band (1) when one of its 3 × 3 neighbours differs from it by more than kEdgeBandJump of
+// the nearer of the two, |z_a − z_b| > 0.05 · min(z_a, z_b), or when exactly one of the two has
+// a valid depth (isValidDepth). Pixels outside the image are not neighbours.
+[[nodiscard]] std::vector<std::uint8_t> depthEdgeBand(const Image& depth);
+
 // --- Grey-level error histogram (error_histogram.cpp) ------------------------------------------
 
 // Counts of the absolute luma difference |Y_pred − Y_gt| (0 … 255) over every pixel, and over

@@ -68,7 +68,13 @@ struct RenderOptions {
     // Ray renderer only; its blend and memory budget are taken from the fields here.
     SurfelSettings surfels;
     int tile_size = 16;
+    // Colour of a pixel on a depth edge of the view from n × n stratified rays (1: the centre
+    // ray only, and no edge pass at all).
     int edge_samples_per_axis = 3;
+    // The view's depth-edge band (dilated by a pixel) rendered as s × s sub-pixels of 1/s the
+    // footprint, each on an edge taking the stratified rays, box-averaged in linear light
+    // (1: the band at pixel scale).
+    int edge_subdivision = 2;
     // Forward warper only.
     Rounding rounding = Rounding::Hybrid;
     Inpaint inpaint = Inpaint::None;

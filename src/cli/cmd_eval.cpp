@@ -22,16 +22,21 @@ namespace {
 
 struct EvalArgs {
     std::string prediction, ground_truth, json, out;
-    bool heatmap = false, histogram = false;
+    bool heatmap = false, histogram = false, edge_mask = false;
 };
 
 nlohmann::json number(double v) {
     return std::isfinite(v) ? nlohmann::json(v) : nlohmann::json();
 }
 
-nlohmann::json figuresJson(const ViewFigures& values) {
+// The edge-band figures are left out where the truth has no depth to find the band in.
+nlohmann::json figuresJson(const ViewFigures& values, bool with_edge_band) {
     nlohmann::json out = nlohmann::json::object();
-    for (const FigureKey& figure : kFigureKeys) out[figure.key] = number(values.*figure.member);
+    for (const FigureKey& figure : kFigureKeys) {
+        const bool edge_figure =
+            figure.member == &ViewFigures::psnr_edge || figure.member == &ViewFigures::psnr_smooth;
+        if (!edge_figure || with_edge_band) out[figure.key] = number(values.*figure.member);
+    }
     return out;
 }
 
@@ -69,21 +74,28 @@ EncodedPair loadPair(const fs::path& pred_dir, const CameraEntry& entry, const f
     return encodedPair(prediction, reference, std::move(holes));
 }
 
+// The ground-truth depth map of a view, or an empty image when the truth has none.
+Image truthDepthOf(const fs::path& gt_dir, const CameraEntry& truth, const Camera& view) {
+    const fs::path gt_file = depthFileOf(gt_dir, truth);
+    if (!fs::exists(gt_file)) return {};
+    std::size_t invalid = 0;
+    Image reference = loadDepth(gt_file, truth, invalid);
+    checkSizeAs(gt_file, reference, view);
+    return reference;
+}
+
 // Relative depth error where the rendered depth (<Name>_depth.exr) and a ground-truth depth
 // both exist; nothing otherwise.
-DepthError depthErrorOf(const fs::path& pred_dir, const CameraEntry& entry, const fs::path& gt_dir,
-                        const CameraEntry& truth, const std::vector<std::uint8_t>& holes) {
+DepthError depthErrorOf(const fs::path& pred_dir, const CameraEntry& entry,
+                        const Image& truth_depth, const std::vector<std::uint8_t>& holes) {
     const fs::path pred_file = pred_dir / filmFilesOf(entry.camera.name).depth;
-    const fs::path gt_file = depthFileOf(gt_dir, truth);
-    if (!fs::exists(pred_file) || !fs::exists(gt_file)) return {};
+    if (!fs::exists(pred_file) || truth_depth.pixels.empty()) return {};
     // A rendered depth map is planar for perspective views whatever the view's DepthType.
     CameraEntry rendered = entry;
     rendered.depth_is_distance = false;
     std::size_t invalid = 0;
     const Image predicted = loadDepth(pred_file, rendered, invalid);
-    const Image reference = loadDepth(gt_file, truth, invalid);
-    checkSizeAs(gt_file, reference, entry.camera);
-    return depthError(predicted, reference, holes);
+    return depthError(predicted, truth_depth, holes);
 }
 
 // A right-aligned table cell; "-" where the figure is undefined.
@@ -98,11 +110,12 @@ std::string cell(double v, int width, int precision, double scale = 1.0) {
 }
 
 void printRow(const std::string& name, const ViewFigures& v) {
-    std::printf("%-28s %s %s %s %s %s %s %s\n", name.c_str(), cell(v.psnr, 9, 3).c_str(),
+    std::printf("%-28s %s %s %s %s %s %s %s %s %s\n", name.c_str(), cell(v.psnr, 9, 3).c_str(),
                 cell(v.psnr_valid, 11, 3).c_str(), cell(v.hole_fraction, 9, 3, 100).c_str(),
                 cell(v.ssim, 7, 4).c_str(), cell(v.ws_psnr, 9, 3).c_str(),
                 cell(v.depth_rel_median, 12, 4, 100).c_str(),
-                cell(v.depth_rel_p95, 12, 4, 100).c_str());
+                cell(v.depth_rel_p95, 12, 4, 100).c_str(), cell(v.psnr_edge, 10, 3).c_str(),
+                cell(v.psnr_smooth, 12, 3).c_str());
 }
 
 void writePictures(const fs::path& dir, const std::string& name, const EncodedPair& pair,
@@ -118,6 +131,15 @@ void writePictures(const fs::path& dir, const std::string& name, const EncodedPa
         writeImageFile(dir / (name + "_error_hist.png"), errorHistogramChart(counts),
                        SampleType::Uint8);
     }
+}
+
+// <Name>_edge_band.png: the truth's depth-edge band in white; nothing without a truth depth.
+void writeEdgeMask(const fs::path& dir, const std::string& name, const Image& truth_depth) {
+    if (truth_depth.pixels.empty()) return;
+    const std::vector<std::uint8_t> band = depthEdgeBand(truth_depth);
+    Image mask(truth_depth.width, truth_depth.height, 1);
+    for (std::size_t p = 0; p < band.size(); ++p) mask.pixels[p] = band[p];
+    writeImageFile(dir / (name + "_edge_band.png"), mask, SampleType::Uint8);
 }
 
 int runEval(const EvalArgs& args) {
@@ -149,33 +171,44 @@ int runEval(const EvalArgs& args) {
     // First every figure: whatever can fail on bad input fails before a file is written.
     nlohmann::json views = nlohmann::json::array();
     std::vector<ViewFigures> figures;
-    std::printf("%-28s %9s %11s %9s %7s %9s %12s %12s\n", "view", "psnr", "psnr_valid", "holes %",
-                "ssim", "ws_psnr", "depth_med %", "depth_p95 %");
+    std::printf("%-28s %9s %11s %9s %7s %9s %12s %12s %10s %12s\n", "view", "psnr", "psnr_valid",
+                "holes %", "ssim", "ws_psnr", "depth_med %", "depth_p95 %", "psnr_edge",
+                "psnr_smooth");
+    bool any_edge_band = false;
     for (std::size_t i = 0; i < predicted.cameras.size(); ++i) {
         const CameraEntry& entry = predicted.cameras[i];
         const EncodedPair pair = loadPair(pred_dir, entry, gt_dir, *matches[i]);
-        const DepthError depth = depthErrorOf(pred_dir, entry, gt_dir, *matches[i], pair.holes);
-        const ViewFigures values = evaluateView(pair, entry.camera, depth);
+        const Image truth_depth = truthDepthOf(gt_dir, *matches[i], entry.camera);
+        const bool has_band = !truth_depth.pixels.empty();
+        const std::vector<std::uint8_t> band =
+            has_band ? depthEdgeBand(truth_depth) : std::vector<std::uint8_t>{};
+        const DepthError depth = depthErrorOf(pred_dir, entry, truth_depth, pair.holes);
+        const ViewFigures values = evaluateView(pair, entry.camera, depth, band);
         figures.push_back(values);
+        any_edge_band = any_edge_band || has_band;
         printRow(entry.camera.name, values);
         std::fflush(stdout);
-        nlohmann::json view = figuresJson(values);
+        nlohmann::json view = figuresJson(values, has_band);
         view["name"] = entry.camera.name;
         views.push_back(std::move(view));
     }
     const ViewFigures mean = meanFigures(figures);
     printRow("mean", mean);
 
-    if (args.heatmap || args.histogram) {
+    if (args.heatmap || args.histogram || args.edge_mask) {
         const fs::path dir = args.out.empty() ? pred_dir : fs::path(args.out);
         fs::create_directories(dir);
         for (std::size_t i = 0; i < predicted.cameras.size(); ++i) {
             const CameraEntry& entry = predicted.cameras[i];
             writePictures(dir, entry.camera.name, loadPair(pred_dir, entry, gt_dir, *matches[i]),
                           args.heatmap, args.histogram);
+            if (args.edge_mask) {
+                writeEdgeMask(dir, entry.camera.name,
+                              truthDepthOf(gt_dir, *matches[i], entry.camera));
+            }
         }
     }
-    const nlohmann::json report = {{"views", views}, {"mean", figuresJson(mean)}};
+    const nlohmann::json report = {{"views", views}, {"mean", figuresJson(mean, any_edge_band)}};
     if (!args.json.empty()) writeTextAtomically(args.json, report.dump(1) + "\n");
     return 0;
 }
@@ -192,8 +225,11 @@ Subcommand addEval(CLI::App& app) {
                   "Write <Name>_error.png: the per-pixel grey error in false colour, holes red");
     sub->add_flag("--histogram", args->histogram,
                   "Write <Name>_error_hist.csv and .png: the grey-level absolute-error histogram");
-    sub->add_option("--out", args->out,
-                    "Folder for the --heatmap and --histogram files (default PRED_DIR)");
+    sub->add_flag("--edge-mask", args->edge_mask,
+                  "Write <Name>_edge_band.png: the ground truth's depth-edge band (psnr_edge)");
+    sub->add_option(
+        "--out", args->out,
+        "Folder for the --heatmap, --histogram and --edge-mask files (default PRED_DIR)");
     return {sub, [args]() { return runEval(*args); }};
 }
 

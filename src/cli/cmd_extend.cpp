@@ -20,7 +20,7 @@ struct ExtendArgs {
     std::string shard, radius = "auto", falloff = "gaussian";
     double max_dist = 0, fov = 90;
     float zband = kDefaultZBand;
-    int k = 1, edge_samples = 3, threads = 0;
+    int k = 1, edge_samples = 3, edge_subdivision = 2, threads = 0;
     std::vector<double> centre, depth_range;
     bool merge = false, quiet = false;
 };
@@ -60,6 +60,7 @@ ExtendOptions optionsOf(const ExtendArgs& args) {
     o.render.blend.window.radius = parseRadius(args.radius);
     o.render.blend.zband = args.zband;
     o.render.edge_samples_per_axis = args.edge_samples;
+    o.render.edge_subdivision = args.edge_subdivision;
     o.shard = parseShard(args.shard);
     o.quiet = args.quiet;
     return o;
@@ -139,6 +140,10 @@ Subcommand addExtend(CLI::App& app) {
                     "n x n colour rays for pixels on a depth edge (1 = off)")
         ->capture_default_str()
         ->check(CLI::Range(1, 8));
+    sub->add_option("--edge-subdivision", args->edge_subdivision,
+                    "The depth-edge band as s x s sub-pixels (1 = pixel scale)")
+        ->capture_default_str()
+        ->check(CLI::Range(1, 4));
     sub->add_option("--threads", args->threads, "Worker threads (0 = all cores)")
         ->capture_default_str();
     sub->add_flag("--quiet", args->quiet, "No progress line");

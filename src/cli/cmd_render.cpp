@@ -24,7 +24,7 @@ struct RenderArgs {
     std::string inputs, only;
     int threads = 0;
     std::string max_memory;
-    int edge_samples = 3;
+    int edge_samples = 3, edge_subdivision = 2;
     std::string inpaint = "none", debug;
     bool fix_edges = false;
     bool cubemap = false;
@@ -64,6 +64,7 @@ int runRender(const RenderArgs& args) {
     options.rounding = parseRounding(args.rounding);
     options.inpaint = parseInpaint(args.inpaint);
     options.edge_samples_per_axis = args.edge_samples;
+    options.edge_subdivision = args.edge_subdivision;
     options.fix_edges = args.fix_edges;
     options.threads = args.threads;
     options.view_dependent = parseViewDependent(args.view_dependent);
@@ -122,6 +123,10 @@ Subcommand addRender(CLI::App& app) {
                     "Ray renderer: n × n colour rays for pixels on a depth edge (1 = off)")
         ->capture_default_str()
         ->check(CLI::Range(1, 8));
+    sub->add_option("--edge-subdivision", args->edge_subdivision,
+                    "Ray renderer: the depth-edge band as s × s sub-pixels (1 = pixel scale)")
+        ->capture_default_str()
+        ->check(CLI::Range(1, 4));
     sub->add_option("--max-memory", args->max_memory,
                     "Budget for surfel scenes, e.g. 8G (default: half the machine's memory)");
     sub->add_option("--inpaint", args->inpaint,

@@ -86,6 +86,7 @@ std::string flagOf(const std::string& field) {
         {"zband", "--zband"},
         {"window.radius", "--radius"},
         {"edge_samples_per_axis", "--edge-samples"},
+        {"edge_subdivision", "--edge-subdivision"},
         {"threads", "--threads"},
         {"max_memory_bytes", "--max-memory"},
         {"out", "--out"},

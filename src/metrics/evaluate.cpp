@@ -1,5 +1,6 @@
 #include "odibr/evaluate.h"
 
+#include <stdexcept>
 #include <utility>
 
 #include "odibr/error.h"
@@ -12,7 +13,21 @@ EncodedPair encodedPair(const Image& rendered, const Image& truth,
     return {srgbEncoded(rendered), srgbEncoded(truth), std::move(holes)};
 }
 
-ViewFigures evaluateView(const EncodedPair& pair, const Camera& camera, const DepthError& depth) {
+namespace {
+
+// PSNR over the non-hole pixels inside (or outside) the band.
+double bandPsnr(const EncodedPair& pair, const std::vector<std::uint8_t>& band, bool inside) {
+    std::vector<std::uint8_t> excluded(band.size());
+    for (std::size_t p = 0; p < band.size(); ++p) {
+        excluded[p] = (bool(band[p]) != inside) || (!pair.holes.empty() && pair.holes[p]);
+    }
+    return psnr8(pair.prediction, pair.reference, excluded);
+}
+
+}  // namespace
+
+ViewFigures evaluateView(const EncodedPair& pair, const Camera& camera, const DepthError& depth,
+                         const std::vector<std::uint8_t>& edge_band) {
     double hole_count = 0;
     for (const std::uint8_t h : pair.holes) hole_count += h;
     ViewFigures v;
@@ -23,6 +38,13 @@ ViewFigures evaluateView(const EncodedPair& pair, const Camera& camera, const De
     v.ws_psnr = wsPsnr8(pair.prediction, pair.reference, camera);
     v.depth_rel_median = depth.rel_median;
     v.depth_rel_p95 = depth.rel_p95;
+    if (!edge_band.empty()) {
+        if (edge_band.size() != pair.prediction.pixelCount()) {
+            throw std::invalid_argument("evaluateView: edge band size differs from the image");
+        }
+        v.psnr_edge = bandPsnr(pair, edge_band, true);
+        v.psnr_smooth = bandPsnr(pair, edge_band, false);
+    }
     return v;
 }
 
@@ -33,7 +55,10 @@ ViewFigures evaluateFilm(const Film& film, const View& truth) {
     const bool has_depth = !film.depth.pixels.empty() && !truth.depth.pixels.empty();
     const DepthError depth =
         has_depth ? depthError(film.depth, truth.depth, film.holes) : DepthError{};
-    return evaluateView(encodedPair(film.rgb, truth.color, film.holes), truth.camera(), depth);
+    const std::vector<std::uint8_t> band =
+        truth.depth.pixels.empty() ? std::vector<std::uint8_t>{} : depthEdgeBand(truth.depth);
+    return evaluateView(encodedPair(film.rgb, truth.color, film.holes), truth.camera(), depth,
+                        band);
 }
 
 ViewFigures meanFigures(const std::vector<ViewFigures>& views) {

@@ -194,6 +194,67 @@ bool sampleOnSurface(const View& view, const SurfelSet& surfels, unsigned surfel
     return true;
 }
 
+// The camera whose pixels are the s × s sub-pixels of the view's: the same rays through the
+// same continuous positions, in pixel coordinates scaled by s.
+Camera subdivided(const Camera& view, int s) {
+    Camera fine = view;
+    fine.width *= s, fine.height *= s;
+    fine.fx *= s, fine.fy *= s, fine.cx *= s, fine.cy *= s;
+    return fine;
+}
+
+// The pixels on or beside (3 × 3) a depth edge (touchesDepthEdge) of a film's depth, holes left
+// out.
+std::vector<std::uint8_t> edgeBand(const Image& depth, const std::vector<std::uint8_t>& holes,
+                                   float threshold) {
+    const int w = depth.width, h = depth.height;
+    std::vector<std::uint8_t> edge(holes.size(), 0), band(holes.size(), 0);
+    for (int y = 0; y < h; ++y) {
+        for (int x = 0; x < w; ++x) {
+            const std::size_t p = std::size_t(y) * w + x;
+            edge[p] = !holes[p] && touchesDepthEdge(depth, x, y, threshold);
+        }
+    }
+    for (int y = 0; y < h; ++y) {
+        for (int x = 0; x < w; ++x) {
+            if (holes[std::size_t(y) * w + x]) continue;
+            bool near = false;
+            for (int ny = std::max(0, y - 1); ny <= std::min(h - 1, y + 1) && !near; ++ny) {
+                for (int nx = std::max(0, x - 1); nx <= std::min(w - 1, x + 1); ++nx) {
+                    near = near || edge[std::size_t(ny) * w + nx];
+                }
+            }
+            band[std::size_t(y) * w + x] = near;
+        }
+    }
+    return band;
+}
+
+// The sub-pixels of a fine camera whose pixel of the view is marked.
+std::vector<std::uint8_t> subpixelMask(const std::vector<std::uint8_t>& marked, int width,
+                                       const Camera& fine) {
+    const int s = fine.width / width;
+    std::vector<std::uint8_t> mask(std::size_t(fine.width) * fine.height);
+    for (int y = 0; y < fine.height; ++y) {
+        for (int x = 0; x < fine.width; ++x) {
+            mask[std::size_t(y) * fine.width + x] = marked[std::size_t(y / s) * width + x / s];
+        }
+    }
+    return mask;
+}
+
+// Outside the band a sub-pixel takes its pixel's depth, so that the band's rim is no edge.
+void fillOutsideMask(Image& fine_depth, const std::vector<std::uint8_t>& mask, const Image& depth,
+                     int s) {
+    for (int y = 0; y < fine_depth.height; ++y) {
+        for (int x = 0; x < fine_depth.width; ++x) {
+            if (!mask[std::size_t(y) * fine_depth.width + x]) {
+                fine_depth.at(x, y) = depth.at(x / s, y / s);
+            }
+        }
+    }
+}
+
 }  // namespace
 
 RaySettings raySettingsOf(const RenderOptions& options, double radius) {
@@ -204,6 +265,7 @@ RaySettings raySettingsOf(const RenderOptions& options, double radius) {
     settings.max_memory_bytes = options.max_memory_bytes;
     settings.tile_size = options.tile_size;
     settings.edge_samples_per_axis = options.edge_samples_per_axis;
+    settings.edge_subdivision = options.edge_subdivision;
     return settings;
 }
 
@@ -265,17 +327,27 @@ struct RayRenderer::Impl {
         return ctx;
     }
 
-    // Calls per_pixel(x, y, slots, counts) for every pixel, in parallel over tiles; `slots` are
-    // the tile's candidate cameras as indices into the view's scene list, `counts` the tile's.
+    // Calls per_pixel(x, y, slots, counts) for every pixel (that `mask` marks, when given), in
+    // parallel over tiles; `slots` are the tile's candidate cameras as indices into the view's
+    // scene list, `counts` the tile's. Tiles without a marked pixel are skipped whole.
     template <typename PerPixel>
-    void forEachPixel(const ViewContext& ctx, PerPixel&& per_pixel) const {
+    void forEachPixel(const ViewContext& ctx, const std::vector<std::uint8_t>* mask,
+                      PerPixel&& per_pixel) const {
         const Camera& view = ctx.view;
         const int ts = settings.tile_size;
         const int tiles_x = (view.width + ts - 1) / ts, tiles_y = (view.height + ts - 1) / ts;
+        const auto marked = [&](int x, int y) {
+            return !mask || (*mask)[std::size_t(y) * view.width + x];
+        };
         tbb::parallel_for(0, tiles_x * tiles_y, [&](int tile) {
             throwIfInterrupted();  // an exception cancels the remaining tiles
             const int x0 = (tile % tiles_x) * ts, y0 = (tile / tiles_x) * ts;
             const int x1 = std::min(x0 + ts, view.width), y1 = std::min(y0 + ts, view.height);
+            bool any = !mask;
+            for (int y = y0; y < y1 && !any; ++y) {
+                for (int x = x0; x < x1 && !any; ++x) any = marked(x, y);
+            }
+            if (!any) return;
             std::vector<int> slots;
             for (int c : camerasWithinWindow(pixelRegionCone(view, x0, y0, x1, y1), cameras,
                                              settings.blend.window.radius, &ctx.candidates)) {
@@ -284,7 +356,9 @@ struct RayRenderer::Impl {
             }
             TraceCounts counts;
             for (int y = y0; y < y1; ++y) {
-                for (int x = x0; x < x1; ++x) per_pixel(x, y, slots, counts);
+                for (int x = x0; x < x1; ++x) {
+                    if (marked(x, y)) per_pixel(x, y, slots, counts);
+                }
             }
             rays.fetch_add(counts.rays, std::memory_order_relaxed);
             camera_rays.fetch_add(counts.camera_rays, std::memory_order_relaxed);
@@ -355,6 +429,22 @@ struct RayRenderer::Impl {
         const float z = light_field.views[c].depth.at(int(px->x()), int(px->y()));
         return z > 0 && !withinZBand(z, float(cam.depthOf(p)), settings.blend.zband);
     }
+
+    // The blend of the ray through a continuous pixel position; false for a miss.
+    struct Shaded {
+        double rgb[3], flag, depth, weight;
+    };
+    bool shade(const ViewContext& ctx, const std::vector<int>& slots, TraceCounts& counts,
+               const Vec2d& px, double pixel_angle, bool own_hits, Shaded& out) const;
+    // The pixel-centre rays of a view (of the pixels `mask` marks when it is given).
+    Film centrePass(const ViewContext& ctx, const std::vector<std::uint8_t>* mask) const;
+    // The colour of the film's pixels on its own depth edges from n × n stratified rays.
+    void stratifiedEdgePass(const ViewContext& ctx, Film& film,
+                            const std::vector<std::uint8_t>* mask, int n) const;
+    // The colour of the film's edge band from s × s sub-pixels: edges are decided on the
+    // sub-pixels' depth and each sub-pixel's colour weights its own, smaller footprint.
+    void subpixelEdgePass(const Camera& view, Film& film,
+                          const std::vector<std::uint8_t>* mask) const;
 
     // The blending weights of a hit (blend.h), the detail from the view pixel's footprint on
     // the surfel against the camera pixel's (the surfel radius).
@@ -440,120 +530,200 @@ Film RayRenderer::renderPixels(const Camera& view, const std::vector<std::uint8_
     return m_impl->render(view, &mask);
 }
 
-Film RayRenderer::Impl::render(const Camera& view, const std::vector<std::uint8_t>* mask) const {
-    const Impl& impl = *this;
-    const ViewContext ctx = impl.begin(view);
+bool RayRenderer::Impl::shade(const ViewContext& ctx, const std::vector<int>& slots,
+                              TraceCounts& counts, const Vec2d& px, double pixel_angle,
+                              bool own_hits, Shaded& out) const {
+    thread_local std::vector<CameraHit> hits;
+    Vec3d d;
+    traceRay(ctx, slots, px, d, hits, counts, own_hits);
+    if (hits.empty()) return false;
+    double sum[3] = {0, 0, 0}, flag_sum = 0, t_sum = 0, w_sum = 0, colour_sum = 0;
+    for (CameraHit& h : hits) {
+        float rgb[3], flag = 0;
+        const float confidence = sampleHit(ctx, h, d, rgb, &flag);
+        const SampleWeights w = weightsOf(ctx, h, d, pixel_angle, confidence);
+        for (int k = 0; k < 3; ++k) sum[k] += w.colour * rgb[k];
+        flag_sum += w.colour * flag;
+        colour_sum += w.colour;
+        t_sum += w.depth * h.t;
+        w_sum += w.depth;
+    }
+    const bool planar = ctx.view.projection == Projection::Perspective;
+    for (int k = 0; k < 3; ++k) out.rgb[k] = sum[k] / colour_sum;
+    out.flag = flag_sum / colour_sum;
+    out.depth = (t_sum / w_sum) * (planar ? d.dot(ctx.view.axis()) : 1.0);
+    out.weight = w_sum;
+    return true;
+}
+
+Film RayRenderer::Impl::centrePass(const ViewContext& ctx,
+                                   const std::vector<std::uint8_t>* mask) const {
+    const Camera& view = ctx.view;
     Film film(view.width, view.height);
     if (has_flags) film.flag = Image(view.width, view.height, 1);
-    const bool planar = view.projection == Projection::Perspective;
-    const Vec3d view_axis = view.axis();
-    const auto wanted = [&](int x, int y) {
-        return !mask || (*mask)[std::size_t(y) * view.width + x];
-    };
-
-    // Blended colour, flag, depth and weight of the ray through a continuous pixel position;
-    // false for a miss.
-    const auto shade = [&](const std::vector<int>& slots, TraceCounts& counts, const Vec2d& px,
-                           double pixel_angle, double* rgb_out, double* flag_out, double* depth_out,
-                           double* weight_out, bool own_hits = false) {
-        thread_local std::vector<CameraHit> hits;
-        Vec3d d;
-        impl.traceRay(ctx, slots, px, d, hits, counts, own_hits);
-        if (hits.empty()) return false;
-        double sum[3] = {0, 0, 0}, flag_sum = 0, t_sum = 0, w_sum = 0, colour_sum = 0;
-        for (CameraHit& h : hits) {
-            float rgb[3], flag = 0;
-            const float confidence = impl.sampleHit(ctx, h, d, rgb, &flag);
-            const SampleWeights w = impl.weightsOf(ctx, h, d, pixel_angle, confidence);
-            for (int k = 0; k < 3; ++k) sum[k] += w.colour * rgb[k];
-            flag_sum += w.colour * flag;
-            colour_sum += w.colour;
-            t_sum += w.depth * h.t;
-            w_sum += w.depth;
-        }
-        for (int k = 0; k < 3; ++k) rgb_out[k] = sum[k] / colour_sum;
-        *flag_out = flag_sum / colour_sum;
-        *depth_out = (t_sum / w_sum) * (planar ? d.dot(view_axis) : 1.0);
-        *weight_out = w_sum;
-        return true;
-    };
-
-    // Pass 1: the ray through each pixel centre gives colour, flag, depth and weight.
-    impl.forEachPixel(ctx, [&](int x, int y, const std::vector<int>& slots, TraceCounts& counts) {
+    if (mask) {
+        for (std::size_t p = 0; p < film.holes.size(); ++p) film.holes[p] = !(*mask)[p];
+    }
+    forEachPixel(ctx, mask, [&](int x, int y, const std::vector<int>& slots, TraceCounts& counts) {
         const std::size_t p = std::size_t(y) * view.width + x;
-        double rgb[3], flag, depth, weight;
-        if (!wanted(x, y) || !shade(slots, counts, {x + 0.5, y + 0.5}, pixelAngle(view, x, y), rgb,
-                                    &flag, &depth, &weight)) {
+        Shaded s;
+        if (!shade(ctx, slots, counts, {x + 0.5, y + 0.5}, pixelAngle(view, x, y), false, s)) {
             film.holes[p] = 1;
             return;
         }
-        for (int k = 0; k < 3; ++k) film.rgb.pixels[3 * p + k] = float(rgb[k]);
-        if (has_flags) film.flag.pixels[p] = float(flag);
-        film.depth.pixels[p] = float(depth);
-        film.weight.pixels[p] = float(weight);
+        for (int k = 0; k < 3; ++k) film.rgb.pixels[3 * p + k] = float(s.rgb[k]);
+        if (has_flags) film.flag.pixels[p] = float(s.flag);
+        film.depth.pixels[p] = float(s.depth);
+        film.weight.pixels[p] = float(s.weight);
     });
+    return film;
+}
 
-    // Pass 2: where the view's own depth has an edge, colour is the mean of n × n stratified
-    // rays, so that the pixel mixes both surfaces by coverage as a camera's pixel does. Each
-    // camera contributes its own first hit there: the blend then follows the cameras' average
-    // silhouette, where the z-band would follow their union and grow the near surface. Depth
-    // stays that of the centre ray, never a mix of two surfaces.
-    const int n = impl.settings.edge_samples_per_axis;
-    if (n <= 1) return film;
+void RayRenderer::Impl::stratifiedEdgePass(const ViewContext& ctx, Film& film,
+                                           const std::vector<std::uint8_t>* mask, int n) const {
+    const Camera& view = ctx.view;
     const Image centre_depth = film.depth;
-    const float threshold = impl.settings.surfels.edge_threshold;
-    impl.forEachPixel(ctx, [&](int x, int y, const std::vector<int>& slots, TraceCounts& counts) {
-        if (centre_depth.at(x, y) == 0 || !touchesDepthEdge(centre_depth, x, y, threshold)) return;
-        const double angle = pixelAngle(view, x, y);
-        double sum[3] = {0, 0, 0}, rgb[3], flag, depth, weight;
+    const float threshold = settings.surfels.edge_threshold;
+    forEachPixel(ctx, mask, [&](int x, int y, const std::vector<int>& slots, TraceCounts& counts) {
+        const std::size_t p = std::size_t(y) * view.width + x;
+        if (film.holes[p] || !touchesDepthEdge(centre_depth, x, y, threshold)) return;
+        // Each ray stands for its stratum: a footprint 1/n of the pixel's.
+        const double angle = pixelAngle(view, x, y) / n;
+        double sum[3] = {0, 0, 0};
         int samples = 0;
         for (int j = 0; j < n; ++j) {
             for (int i = 0; i < n; ++i) {
-                if (!shade(slots, counts, {x + (i + 0.5) / n, y + (j + 0.5) / n}, angle, rgb, &flag,
-                           &depth, &weight, true))
+                Shaded s;
+                if (!shade(ctx, slots, counts, {x + (i + 0.5) / n, y + (j + 0.5) / n}, angle, true,
+                           s))
                     continue;
-                for (int k = 0; k < 3; ++k) sum[k] += rgb[k];
+                for (int k = 0; k < 3; ++k) sum[k] += s.rgb[k];
                 ++samples;
             }
         }
-        const std::size_t p = std::size_t(y) * view.width + x;
-        for (int k = 0; k < 3; ++k) film.rgb.pixels[3 * p + k] = float(sum[k] / samples);
+        if (samples > 0) {
+            for (int k = 0; k < 3; ++k) film.rgb.pixels[3 * p + k] = float(sum[k] / samples);
+        }
     });
+}
+
+void RayRenderer::Impl::subpixelEdgePass(const Camera& view, Film& film,
+                                         const std::vector<std::uint8_t>* mask) const {
+    const int s = settings.edge_subdivision;
+    std::vector<std::uint8_t> band =
+        edgeBand(film.depth, film.holes, settings.surfels.edge_threshold);
+    if (mask) {
+        for (std::size_t p = 0; p < band.size(); ++p) band[p] = band[p] && (*mask)[p];
+    }
+    if (std::find(band.begin(), band.end(), 1) == band.end()) return;
+    const Camera fine = subdivided(view, s);
+    const int fine_width = fine.width;
+    const std::vector<std::uint8_t> fine_mask = subpixelMask(band, view.width, fine);
+    const ViewContext fine_ctx = begin(fine);
+    Film sub = centrePass(fine_ctx, &fine_mask);
+    fillOutsideMask(sub.depth, fine_mask, film.depth, s);
+    // A view pixel keeps at least n × n stratified rays: ⌈n / s⌉ per axis in each sub-pixel.
+    const int n = settings.edge_samples_per_axis;
+    stratifiedEdgePass(fine_ctx, sub, &fine_mask, (n + s - 1) / s);
+    // Each band pixel: the mean of its sub-pixels that hit something, in linear light.
+    for (int y = 0; y < view.height; ++y) {
+        for (int x = 0; x < view.width; ++x) {
+            const std::size_t p = std::size_t(y) * view.width + x;
+            if (!band[p]) continue;
+            double rgb[3] = {0, 0, 0}, flag = 0;
+            int hits = 0;
+            for (int j = 0; j < s; ++j) {
+                for (int i = 0; i < s; ++i) {
+                    const std::size_t q = std::size_t(y * s + j) * fine_width + (x * s + i);
+                    if (sub.holes[q]) continue;
+                    for (int k = 0; k < 3; ++k) rgb[k] += sub.rgb.pixels[3 * q + k];
+                    if (has_flags) flag += sub.flag.pixels[q];
+                    ++hits;
+                }
+            }
+            if (hits == 0) continue;
+            for (int k = 0; k < 3; ++k) film.rgb.pixels[3 * p + k] = float(rgb[k] / hits);
+            if (has_flags) film.flag.pixels[p] = float(flag / hits);
+        }
+    }
+}
+
+Film RayRenderer::Impl::render(const Camera& view, const std::vector<std::uint8_t>* mask) const {
+    const ViewContext ctx = begin(view);
+    // The ray through each pixel centre gives colour, flag, depth and weight.
+    Film film = centrePass(ctx, mask);
+    // Where the view's own depth has an edge, colour is the mean of n × n stratified rays, so
+    // that the pixel mixes both surfaces by coverage as a camera's pixel does. Each camera
+    // contributes its own first hit there: the blend then follows the cameras' average
+    // silhouette, where the z-band would follow their union and grow the near surface. Depth
+    // stays that of the centre ray, never a mix of two surfaces.
+    if (settings.edge_samples_per_axis <= 1) return film;
+    if (settings.edge_subdivision > 1) {
+        subpixelEdgePass(view, film, mask);
+    } else {
+        stratifiedEdgePass(ctx, film, mask, settings.edge_samples_per_axis);
+    }
     return film;
 }
 
 std::size_t RayRenderer::traceOnly(const Camera& view) const {
     const Impl& impl = *m_impl;
-    const Impl::ViewContext ctx = impl.begin(view);
     std::atomic<std::size_t> hit_count{0};
     // The same first-hit queries as render(): the centre rays, then the edge pixels' rays.
-    Image depth(view.width, view.height, 1);
-    const bool planar = view.projection == Projection::Perspective;
-    impl.forEachPixel(ctx, [&](int x, int y, const std::vector<int>& slots, TraceCounts& counts) {
-        thread_local std::vector<CameraHit> hits;
-        Vec3d d;
-        impl.traceRay(ctx, slots, {x + 0.5, y + 0.5}, d, hits, counts);
-        for (const CameraHit& h : hits) {
-            const float z = h.t * float(planar ? d.dot(view.axis()) : 1.0);
-            depth.at(x, y) = std::max(depth.at(x, y), z);
-        }
-        hit_count.fetch_add(hits.size(), std::memory_order_relaxed);
-    });
+    const auto trace_centres = [&](const Impl::ViewContext& ctx,
+                                   const std::vector<std::uint8_t>* mask, Film& film) {
+        const bool planar = ctx.view.projection == Projection::Perspective;
+        std::fill(film.holes.begin(), film.holes.end(), 1);
+        impl.forEachPixel(
+            ctx, mask, [&](int x, int y, const std::vector<int>& slots, TraceCounts& counts) {
+                const std::size_t p = std::size_t(y) * ctx.view.width + x;
+                thread_local std::vector<CameraHit> hits;
+                Vec3d d;
+                impl.traceRay(ctx, slots, {x + 0.5, y + 0.5}, d, hits, counts);
+                for (const CameraHit& h : hits) {
+                    const float z = h.t * float(planar ? d.dot(ctx.view.axis()) : 1.0);
+                    film.depth.at(x, y) = std::max(film.depth.at(x, y), z);
+                    film.holes[p] = 0;
+                }
+                hit_count.fetch_add(hits.size(), std::memory_order_relaxed);
+            });
+    };
+    const float threshold = impl.settings.surfels.edge_threshold;
+    const auto trace_edges = [&](const Impl::ViewContext& ctx, const Film& film,
+                                 const std::vector<std::uint8_t>* mask, int n) {
+        impl.forEachPixel(
+            ctx, mask, [&](int x, int y, const std::vector<int>& slots, TraceCounts& counts) {
+                const std::size_t p = std::size_t(y) * ctx.view.width + x;
+                if (film.holes[p] || !touchesDepthEdge(film.depth, x, y, threshold)) return;
+                thread_local std::vector<CameraHit> hits;
+                Vec3d d;
+                for (int j = 0; j < n; ++j) {
+                    for (int i = 0; i < n; ++i) {
+                        impl.traceRay(ctx, slots, {x + (i + 0.5) / n, y + (j + 0.5) / n}, d, hits,
+                                      counts, true);
+                        hit_count.fetch_add(hits.size(), std::memory_order_relaxed);
+                    }
+                }
+            });
+    };
+    const Impl::ViewContext ctx = impl.begin(view);
+    Film film(view.width, view.height);
+    trace_centres(ctx, nullptr, film);
     const int n = impl.settings.edge_samples_per_axis;
     if (n <= 1) return hit_count.load();
-    const float threshold = impl.settings.surfels.edge_threshold;
-    impl.forEachPixel(ctx, [&](int x, int y, const std::vector<int>& slots, TraceCounts& counts) {
-        if (depth.at(x, y) == 0 || !touchesDepthEdge(depth, x, y, threshold)) return;
-        thread_local std::vector<CameraHit> hits;
-        Vec3d d;
-        for (int j = 0; j < n; ++j) {
-            for (int i = 0; i < n; ++i) {
-                impl.traceRay(ctx, slots, {x + (i + 0.5) / n, y + (j + 0.5) / n}, d, hits, counts,
-                              true);
-                hit_count.fetch_add(hits.size(), std::memory_order_relaxed);
-            }
-        }
-    });
+    const int s = impl.settings.edge_subdivision;
+    if (s <= 1) {
+        trace_edges(ctx, film, nullptr, n);
+        return hit_count.load();
+    }
+    const std::vector<std::uint8_t> band = edgeBand(film.depth, film.holes, threshold);
+    const Camera fine = subdivided(view, s);
+    const std::vector<std::uint8_t> fine_mask = subpixelMask(band, view.width, fine);
+    const Impl::ViewContext fine_ctx = impl.begin(fine);
+    Film sub(fine.width, fine.height);
+    trace_centres(fine_ctx, &fine_mask, sub);
+    fillOutsideMask(sub.depth, fine_mask, film.depth, s);
+    trace_edges(fine_ctx, sub, &fine_mask, (n + s - 1) / s);
     return hit_count.load();
 }
 

@@ -27,6 +27,8 @@ struct RaySettings {
     // Colour of pixels on a depth edge of the view from n × n stratified rays (1: the centre
     // ray only); depth always comes from the centre ray.
     int edge_samples_per_axis = 3;
+    // The edge band at s × s sub-pixels (RenderOptions::edge_subdivision).
+    int edge_subdivision = 2;
 };
 
 // The ray renderer's settings for pipeline options and a chosen radius.

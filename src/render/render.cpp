@@ -105,6 +105,8 @@ void validate(const RenderOptions& o) {
             std::to_string(o.blend.window.radius), "expected a length >= 0 (0 = auto)");
     require(o.edge_samples_per_axis >= 1 && o.edge_samples_per_axis <= 8, "edge_samples_per_axis",
             std::to_string(o.edge_samples_per_axis), "expected 1 to 8");
+    require(o.edge_subdivision >= 1 && o.edge_subdivision <= 4, "edge_subdivision",
+            std::to_string(o.edge_subdivision), "expected 1 to 4");
     require(o.tile_size >= 1, "tile_size", std::to_string(o.tile_size), "expected >= 1");
     require(o.threads >= 0, "threads", std::to_string(o.threads), "expected 0 (all cores) or more");
     require(o.surfels.edge_threshold > 0 && std::isfinite(o.surfels.edge_threshold),

@@ -2,6 +2,8 @@
 
 #include <gtest/gtest.h>
 
+#include <thread>
+
 #include <nlohmann/json.hpp>
 
 #include "odibr/image_io.h"
@@ -45,6 +47,11 @@ TEST(RenderOptions, InpaintFixEdgesAndDiskPattern) {
         std::size_t hole_count = 0;
         for (auto h : holes) hole_count += h;
         EXPECT_EQ(view["filled_pixels"].get<std::size_t>(), hole_count) << name;
+        // CPU time of all threads: positive, and no more than the cores could give.
+        EXPECT_GT(view["cpu_seconds"].get<double>(), 0.0) << name;
+        EXPECT_LE(view["cpu_seconds"].get<double>(),
+                  view["seconds"].get<double>() * std::thread::hardware_concurrency() + 0.05)
+            << name;
         // Filled holes have depth; the mask still marks them.
         const Image depth = readImageFile(out / (name + "_depth.exr")).image;
         for (std::size_t p = 0; p < holes.size(); ++p) ASSERT_GT(depth.pixels[p], 0.0f) << name;

@@ -140,7 +140,8 @@ void validate(const RenderOptions& options);
 
 struct ViewReport {
     std::string name;
-    double seconds = 0;  // rendering
+    double seconds = 0;      // rendering
+    double cpu_seconds = 0;  // of every thread of the process while rendering
     double hole_fraction = 0;
     std::size_t filled_pixels = 0;  // by inpainting
     // The share of pixels whose blended view-dependent flag is at least one half; absent

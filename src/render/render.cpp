@@ -1,5 +1,6 @@
 #include "odibr/render.h"
 
+#include <sys/resource.h>
 #include <tbb/global_control.h>
 
 #include <algorithm>
@@ -22,6 +23,16 @@ namespace odibr {
 namespace fs = std::filesystem;
 
 namespace {
+
+// User and system time of every thread of the process.
+double processCpuSeconds() {
+    rusage usage{};
+    getrusage(RUSAGE_SELF, &usage);
+    const auto seconds = [](const timeval& t) {
+        return double(t.tv_sec) + 1e-6 * double(t.tv_usec);
+    };
+    return seconds(usage.ru_utime) + seconds(usage.ru_stime);
+}
 
 double secondsSince(std::chrono::steady_clock::time_point start) {
     return std::chrono::duration<double>(std::chrono::steady_clock::now() - start).count();
@@ -195,10 +206,12 @@ void renderInto(RenderReport& report, std::shared_ptr<const LightField> light_fi
 
     for (std::size_t i = 0; i < views.size(); ++i) {
         const auto view_start = std::chrono::steady_clock::now();
+        const double cpu_start = processCpuSeconds();
         Film film = renderer->render(views[i]);
         ViewReport view;
         view.name = views[i].name;
         view.seconds = secondsSince(view_start);
+        view.cpu_seconds = processCpuSeconds() - cpu_start;
         // Filling leaves the hole mask as rendered, so holes and psnr_valid stay the renderer's.
         view.filled_pixels = options.inpaint == Inpaint::Depth ? fillHoles(film) : 0;
         view.hole_fraction = film.holeFraction();
@@ -290,8 +303,10 @@ nlohmann::json reportObject(const RenderReport& report) {
     const RenderOptions& o = report.options;
     nlohmann::json views = nlohmann::json::array();
     for (const ViewReport& v : report.views) {
-        views.push_back(
-            {{"name", v.name}, {"seconds", v.seconds}, {"hole_fraction", v.hole_fraction}});
+        views.push_back({{"name", v.name},
+                         {"seconds", v.seconds},
+                         {"cpu_seconds", v.cpu_seconds},
+                         {"hole_fraction", v.hole_fraction}});
         if (o.inpaint != Inpaint::None) views.back()["filled_pixels"] = v.filled_pixels;
         if (v.flagged_fraction) views.back()["flagged_fraction"] = *v.flagged_fraction;
     }

@@ -2,9 +2,11 @@
 // The MPEG immersive-video camera JSON (RVS, TMIV, OpenDIBR): reading and writing.
 // Keys read: Version, cameras[] with Name, Position, Rotation, Depth_range, Resolution,
 // Projection (Perspective | Equirectangular), Focal, Principle_point, Hor_range, Ver_range,
-// BitDepthColor, BitDepthDepth, HasInvalidDepth, NameColor, NameDepth; odibr's own optional
-// keys Distortion [k1,k2,p1,p2,k3], DepthQuantization (Inverse | Linear) and DepthType
-// (Planar | Distance, for perspective EXR depth). Unknown keys are ignored.
+// BitDepthColor, BitDepthDepth, HasInvalidDepth, NameColor, NameDepth, ColorSpace and
+// DepthColorSpace (YUV420 | YUV400, for .yuv files; default YUV420); odibr's own optional keys
+// Distortion [k1,k2,p1,p2,k3], DepthQuantization (Inverse | Linear), DepthType (Planar |
+// Distance, for perspective EXR depth), YuvMatrix (BT709 | BT601, default BT709) and YuvRange
+// (Limited | Full, default Limited) for .yuv colour. Unknown keys are ignored.
 
 #include <cstdint>
 #include <filesystem>
@@ -13,6 +15,7 @@
 
 #include "odibr/camera.h"
 #include "odibr/depth_codec.h"
+#include "odibr/yuv.h"
 
 namespace odibr {
 
@@ -25,6 +28,10 @@ struct CameraEntry {
     bool has_invalid_depth = false;
     DepthQuantization depth_quantization = DepthQuantization::Inverse;
     bool depth_is_distance = false;  // float depth stores ray length instead of planar z
+    // How .yuv files of the camera are laid out and converted.
+    ChromaFormat color_chroma = ChromaFormat::Yuv420;
+    ChromaFormat depth_chroma = ChromaFormat::Yuv420;
+    YuvColour yuv;
 };
 
 struct CameraList {

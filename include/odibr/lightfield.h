@@ -38,9 +38,11 @@ struct LightField {
 [[nodiscard]] std::filesystem::path cameraFileOf(const std::filesystem::path& dir_or_file);
 
 // Loads every camera of the light field, or only those named in `only` (unknown names are an
-// error). Throws odibr::Error naming file, field and value on any bad input.
+// error), taking frame `frame` (from 0) of video (.yuv) files. Throws odibr::Error naming file,
+// field and value on any bad input.
 [[nodiscard]] LightField loadLightField(const std::filesystem::path& dir_or_file,
-                                        const std::vector<std::string>& only = {});
+                                        const std::vector<std::string>& only = {},
+                                        std::size_t frame = 0);
 
 // The colour / depth file of a camera: NameColor / NameDepth, else the first that exists of
 // <Name>_color.png, <Name>.png (colour) and <Name>_depth.exr, <Name>_depth16.png,
@@ -50,10 +52,14 @@ struct LightField {
 [[nodiscard]] std::filesystem::path depthFileOf(const std::filesystem::path& dir,
                                                 const CameraEntry& entry);
 
-[[nodiscard]] Image loadColor(const std::filesystem::path& file, const CameraEntry& entry);
+// A .yuv file is raw planar video (yuv.h) of the camera's resolution, BitDepthColor /
+// BitDepthDepth and ColorSpace / DepthColorSpace; `frame` picks its frame. Other files are still
+// images.
+[[nodiscard]] Image loadColor(const std::filesystem::path& file, const CameraEntry& entry,
+                              std::size_t frame = 0);
 // Returns depth with invalid samples set to 0 and counts them.
 [[nodiscard]] Image loadDepth(const std::filesystem::path& file, const CameraEntry& entry,
-                              std::size_t& invalid_count);
+                              std::size_t& invalid_count, std::size_t frame = 0);
 
 // Rig statistics.
 [[nodiscard]] Vec3d rigCentre(const std::vector<Camera>& cameras);

@@ -286,6 +286,28 @@ CameraEntry readCamera(const std::string& file, const json& object, std::size_t 
     entry.has_invalid_depth = r.boolean("HasInvalidDepth", false);
     entry.color_file = r.fileName("NameColor");
     entry.depth_file = r.fileName("NameDepth");
+    const auto chroma = [&](const char* key) {
+        if (!r.has(key)) return ChromaFormat::Yuv420;
+        const std::string v = r.text(key);
+        if (v == "YUV420") return ChromaFormat::Yuv420;
+        if (v == "YUV400") return ChromaFormat::Yuv400;
+        throw r.error(key, "expected YUV420 or YUV400");
+    };
+    entry.color_chroma = chroma("ColorSpace");
+    entry.depth_chroma = chroma("DepthColorSpace");
+    if (entry.color_chroma == ChromaFormat::Yuv400) {
+        throw r.error("ColorSpace", "colour needs chroma: expected YUV420");
+    }
+    if (r.has("YuvMatrix")) {
+        const std::string v = r.text("YuvMatrix");
+        if (v != "BT709" && v != "BT601") throw r.error("YuvMatrix", "expected BT709 or BT601");
+        entry.yuv.matrix = v == "BT709" ? YuvMatrix::Bt709 : YuvMatrix::Bt601;
+    }
+    if (r.has("YuvRange")) {
+        const std::string v = r.text("YuvRange");
+        if (v != "Limited" && v != "Full") throw r.error("YuvRange", "expected Limited or Full");
+        entry.yuv.range = v == "Limited" ? YuvRange::Limited : YuvRange::Full;
+    }
     if (r.has("DepthQuantization")) {
         const std::string q = r.text("DepthQuantization");
         if (q == "Inverse") {
@@ -402,6 +424,9 @@ std::string cameraListText(const CameraList& list) {
             c["DepthQuantization"] = "Linear";
         if (!entry.color_file.empty()) c["NameColor"] = entry.color_file;
         if (!entry.depth_file.empty()) c["NameDepth"] = entry.depth_file;
+        if (entry.depth_chroma != ChromaFormat::Yuv420) c["DepthColorSpace"] = "YUV400";
+        if (entry.yuv.matrix != YuvMatrix::Bt709) c["YuvMatrix"] = "BT601";
+        if (entry.yuv.range != YuvRange::Limited) c["YuvRange"] = "Full";
         cameras.push_back(std::move(c));
     }
     json root;

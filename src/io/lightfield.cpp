@@ -3,6 +3,7 @@
 #include <tbb/parallel_for.h>
 
 #include <algorithm>
+#include <cctype>
 #include <cmath>
 #include <exception>
 #include <limits>
@@ -11,6 +12,7 @@
 #include "odibr/error.h"
 #include "odibr/image_io.h"
 #include "odibr/interrupt.h"
+#include "odibr/yuv.h"
 
 namespace odibr {
 
@@ -97,6 +99,13 @@ fs::path firstExisting(const fs::path& dir, const std::vector<std::string>& cand
     return dir / candidates.front();
 }
 
+bool isYuvFile(const fs::path& file) {
+    std::string extension = file.extension().string();
+    std::transform(extension.begin(), extension.end(), extension.begin(),
+                   [](unsigned char c) { return char(std::tolower(c)); });
+    return extension == ".yuv";
+}
+
 }  // namespace
 
 std::vector<Camera> LightField::cameras() const {
@@ -123,8 +132,15 @@ fs::path depthFileOf(const fs::path& dir, const CameraEntry& entry) {
     return firstExisting(dir, {n + "_depth.exr", n + "_depth16.png", n + "_depth.png"});
 }
 
-Image loadColor(const fs::path& file, const CameraEntry& entry) {
+Image loadColor(const fs::path& file, const CameraEntry& entry, std::size_t frame) {
     const int bits = entry.bit_depth_color;
+    if (isYuvFile(file)) {
+        const YuvFormat format{entry.camera.width, entry.camera.height, bits, entry.color_chroma};
+        Image rgb = yuvToRgb(readYuvFrame(file, format, frame), entry.yuv);
+        // Codes beyond the nominal range (limited-range head- and footroom) are clipped.
+        for (float& v : rgb.pixels) v = srgbToLinear(std::clamp(v, 0.0f, 1.0f));
+        return rgb;
+    }
     const StoredImage stored =
         readImageFile(file, fieldOf(entry, "colour"),
                       headerCheck(file, entry, "colour", kColourChannels, bits, "BitDepthColor"));
@@ -157,8 +173,20 @@ Image loadColor(const fs::path& file, const CameraEntry& entry) {
     return rgb;
 }
 
-Image loadDepth(const fs::path& file, const CameraEntry& entry, std::size_t& invalid_count) {
+Image loadDepth(const fs::path& file, const CameraEntry& entry, std::size_t& invalid_count,
+                std::size_t frame) {
     const int bits = entry.bit_depth_depth;
+    if (isYuvFile(file)) {
+        const Camera& cam = entry.camera;
+        const YuvFormat format{cam.width, cam.height, bits, entry.depth_chroma};
+        Image depth = depthFromYuv(readYuvFrame(file, format, frame), cam.depth_near, cam.depth_far,
+                                   entry.has_invalid_depth, entry.depth_quantization);
+        invalid_count = 0;
+        for (float& z : depth.pixels) {
+            if (!isValidDepth(z)) z = 0, ++invalid_count;
+        }
+        return depth;
+    }
     const StoredImage stored =
         readImageFile(file, fieldOf(entry, "depth"),
                       headerCheck(file, entry, "depth", kDepthChannels, bits, "BitDepthDepth"));
@@ -206,7 +234,8 @@ Image loadDepth(const fs::path& file, const CameraEntry& entry, std::size_t& inv
     return depth;
 }
 
-LightField loadLightField(const fs::path& dir_or_file, const std::vector<std::string>& only) {
+LightField loadLightField(const fs::path& dir_or_file, const std::vector<std::string>& only,
+                          std::size_t frame) {
     const fs::path camera_file = cameraFileOf(dir_or_file);
     CameraList list = readCameraList(camera_file);
     LightField lf;
@@ -232,8 +261,8 @@ LightField loadLightField(const fs::path& dir_or_file, const std::vector<std::st
             throwIfInterrupted();
             View& v = lf.views[i];
             v.entry = list.cameras[i];
-            v.color = loadColor(colorFileOf(lf.dir, v.entry), v.entry);
-            v.depth = loadDepth(depthFileOf(lf.dir, v.entry), v.entry, v.invalid_depth);
+            v.color = loadColor(colorFileOf(lf.dir, v.entry), v.entry, frame);
+            v.depth = loadDepth(depthFileOf(lf.dir, v.entry), v.entry, v.invalid_depth, frame);
         } catch (...) {
             errors[i] = std::current_exception();
         }

@@ -7,7 +7,11 @@
 #include <algorithm>
 #include <cmath>
 #include <fstream>
+#include <iterator>
 #include <string>
+#include <tuple>
+#include <utility>
+#include <vector>
 
 #include "odibr/camera_json.h"
 #include "odibr/error.h"
@@ -26,13 +30,14 @@ namespace fs = std::filesystem;
 using namespace test;
 
 // Smooth, saturated R'G'B' inside [0.05, 0.95], different per frame; odd sizes exercise the
-// rounded-up chroma planes.
-Image testColours(int w, int h, int frame) {
+// rounded-up chroma planes. With `block` > 1 each block × block square is one colour.
+Image testColours(int w, int h, int frame, int block = 1) {
     Image rgb(w, h, 3);
     for (int y = 0; y < h; ++y) {
         for (int x = 0; x < w; ++x) {
             for (int c = 0; c < 3; ++c) {
-                const double phase = 0.37 * x + 0.23 * y + 1.7 * c + 0.9 * frame;
+                const double phase =
+                    0.37 * (x / block) + 0.23 * (y / block) + 1.7 * c + 0.9 * frame;
                 rgb.at(x, y, c) = float(0.5 + 0.45 * std::sin(phase));
             }
         }
@@ -147,7 +152,7 @@ TEST(Yuv, VideoLightFieldLoadsAndRendersAsItsStills) {
         const YuvFrame colour = rgbToYuv(srgbEncoded(v.color), 10, e.yuv);
         // What 4:2:0 keeps of the colour, as loadColor decodes it.
         Image kept = yuvToRgb(colour, e.yuv);
-        for (float& c : kept.pixels) c = srgbToLinear(std::clamp(c, 0.0f, 1.0f));
+        for (float& c : kept.pixels) c = srgbToLinear(c);
         v.color = kept;
         const YuvFrame other = rgbToYuv(testColours(64, 64, 0), 10, e.yuv);
         writeYuvFile(dir / e.color_file, {other, colour});
@@ -177,6 +182,97 @@ TEST(Yuv, VideoLightFieldLoadsAndRendersAsItsStills) {
     const Film from_video = rendererFor("ray", video, BlendSettings{}, {view})->render(view);
     EXPECT_GE(psnr8(srgbEncoded(from_video.rgb), srgbEncoded(from_stills.rgb)), 45.0);
     EXPECT_EQ(from_video.holes, from_stills.holes);
+}
+
+// A video light field of three frames, 8- or 10-bit 4:2:0 colour and 16-bit depth (4:0:0 or
+// 4:2:0). With `block` 2 every pixel's colour is its chroma sample's, so that its R'G'B' stays
+// inside [0, 1], as PNG must store it; with 1 some pixels beside colour edges leave the gamut.
+void writeVideoLightField(const fs::path& dir, int colour_bits, ChromaFormat depth_chroma,
+                          int block) {
+    fs::create_directories(dir);
+    CameraSettings settings;
+    settings.width = 24, settings.height = 18;
+    settings.depth_near = 0.5, settings.depth_far = 20;
+    CameraList list;
+    list.frames = 3;
+    for (const Camera& cam : makeRig(parseRigSpec("plane:2:1:0.1"), settings)) {
+        CameraEntry e;
+        e.camera = cam;
+        e.color_file = cam.name + "_texture.yuv";
+        e.depth_file = cam.name + "_depth.yuv";
+        e.bit_depth_color = colour_bits;
+        e.depth_chroma = depth_chroma;
+        e.has_invalid_depth = true;
+        std::vector<YuvFrame> colour, depth;
+        for (int f = 0; f < 3; ++f) {
+            colour.push_back(
+                rgbToYuv(testColours(24, 18, f + int(cam.C.y() * 10), block), colour_bits, e.yuv));
+            Image z(24, 18, 1);
+            for (int p = 0; p < 24 * 18; ++p) z.pixels[p] = float(1 + 0.01 * p + 0.5 * f);
+            z.pixels[5] = 0;
+            depth.push_back(depthToYuv(z, 16, depth_chroma, 0.5, 20));
+        }
+        writeYuvFile(dir / e.color_file, colour);
+        writeYuvFile(dir / e.depth_file, depth);
+        list.cameras.push_back(e);
+    }
+    writeCameraList(dir / "cameras.json", list);
+}
+
+std::string bytesOf(const fs::path& file) {
+    std::ifstream in(file, std::ios::binary);
+    return std::string(std::istreambuf_iterator<char>(in), {});
+}
+
+// YUV → PNG → YUV (colours inside the gamut) and YUV → EXR → YUV (any colours) give the same
+// files byte for byte; a frame range keeps exactly those frames; a range past the end is
+// refused before anything is written.
+TEST(YuvConvert, RoundTripsThroughPngAndExrAreLossless) {
+    for (const auto& [bits, chroma, block] :
+         {std::tuple{8, ChromaFormat::Yuv400, 2}, std::tuple{10, ChromaFormat::Yuv420, 2},
+          std::tuple{10, ChromaFormat::Yuv420, 1}}) {
+        const ScratchDir dir("yuv-convert");
+        writeVideoLightField(dir / "src", bits, chroma, block);
+        const CameraList source = readCameraList(dir / "src" / "cameras.json");
+        // PNG clips R'G'B' to [0, 1]: lossless where the colours stay inside; EXR always.
+        const std::vector<const char*> stills =
+            block == 2 ? std::vector<const char*>{"png", "exr"} : std::vector<const char*>{"exr"};
+        for (const char* still : stills) {
+            const fs::path still_dir = dir / still, back = dir / (std::string(still) + "-yuv");
+            const auto to_still = runOdibr("convert " + (dir / "src").string() + " --to " + still +
+                                           " --out " + still_dir.string());
+            ASSERT_EQ(to_still.exit_code, 0) << to_still.err;
+            EXPECT_EQ(readCameraList(still_dir / "cameras.json").frames, 3);
+            const auto to_yuv =
+                runOdibr("convert " + still_dir.string() + " --to yuv --color-bits " +
+                         std::to_string(bits) + " --out " + back.string());
+            ASSERT_EQ(to_yuv.exit_code, 0) << to_yuv.err;
+            const CameraList converted = readCameraList(back / "cameras.json");
+            for (std::size_t i = 0; i < source.cameras.size(); ++i) {
+                EXPECT_EQ(bytesOf(back / converted.cameras[i].color_file),
+                          bytesOf(dir / "src" / source.cameras[i].color_file))
+                    << still << " " << bits << " bits";
+                EXPECT_EQ(bytesOf(back / converted.cameras[i].depth_file),
+                          bytesOf(dir / "src" / source.cameras[i].depth_file))
+                    << still;
+            }
+        }
+        // Frames 1 and 2 only: the last two frames of each file.
+        const fs::path part = dir / "part";
+        const auto ranged = runOdibr("convert " + (dir / "src").string() +
+                                     " --to yuv --frames 1:2 --out " + part.string());
+        ASSERT_EQ(ranged.exit_code, 0) << ranged.err;
+        const CameraList kept = readCameraList(part / "cameras.json");
+        EXPECT_EQ(kept.frames, 2);
+        const std::string whole = bytesOf(dir / "src" / source.cameras[0].color_file);
+        EXPECT_EQ(bytesOf(part / kept.cameras[0].color_file), whole.substr(whole.size() / 3));
+        const auto past = runOdibr("convert " + (dir / "src").string() +
+                                   " --to png --frames 2:2 --out " + (dir / "past").string());
+        EXPECT_NE(past.exit_code, 0);
+        EXPECT_NE(past.err.find("--frames"), std::string::npos) << past.err;
+        EXPECT_NE(past.err.find("3 frames"), std::string::npos) << past.err;
+        EXPECT_FALSE(fs::exists(dir / "past"));
+    }
 }
 
 }  // namespace

@@ -37,6 +37,7 @@ struct CameraEntry {
 struct CameraList {
     std::string content_name;
     std::vector<CameraEntry> cameras;
+    int frames = 1;  // Frames_number
 };
 
 // Limits that keep a hostile file from allocating the machine away (a camera's image also has at

@@ -46,11 +46,15 @@ struct LightField {
 
 // The colour / depth file of a camera: NameColor / NameDepth, else the first that exists of
 // <Name>_color.png, <Name>.png (colour) and <Name>_depth.exr, <Name>_depth16.png,
-// <Name>_depth.png (depth).
+// <Name>_depth.png (depth). A name with a frame pattern (%d or %0Nd, e.g. v00_%04d.png) is an
+// image sequence: `frame` fills it in.
 [[nodiscard]] std::filesystem::path colorFileOf(const std::filesystem::path& dir,
-                                                const CameraEntry& entry);
+                                                const CameraEntry& entry, std::size_t frame = 0);
 [[nodiscard]] std::filesystem::path depthFileOf(const std::filesystem::path& dir,
-                                                const CameraEntry& entry);
+                                                const CameraEntry& entry, std::size_t frame = 0);
+// A file name with its frame pattern (at most one %d or %0Nd, N <= 9) filled in; names
+// without one are returned as they are. Throws odibr::Error on any other % sequence.
+[[nodiscard]] std::string frameFileName(const std::string& pattern, std::size_t frame);
 
 // A .yuv file is raw planar video (yuv.h) of the camera's resolution, BitDepthColor /
 // BitDepthDepth and ColorSpace / DepthColorSpace; `frame` picks its frame. Other files are still

@@ -22,5 +22,6 @@ Subcommand addCoverage(CLI::App& app);
 Subcommand addExtend(CLI::App& app);
 Subcommand addPlay(CLI::App& app);
 Subcommand addAnalyze(CLI::App& app);
+Subcommand addConvert(CLI::App& app);
 
 }  // namespace odibr::cli

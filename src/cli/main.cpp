@@ -37,7 +37,7 @@ int main(int argc, char** argv) {
         odibr::cli::addInfo(app),     odibr::cli::addRender(app), odibr::cli::addEval(app),
         odibr::cli::addRig(app),      odibr::cli::addSynth(app),  odibr::cli::addLattice(app),
         odibr::cli::addCoverage(app), odibr::cli::addExtend(app), odibr::cli::addPlay(app),
-        odibr::cli::addAnalyze(app)};
+        odibr::cli::addAnalyze(app),  odibr::cli::addConvert(app)};
     try {
         app.parse(argc, argv);
     } catch (const CLI::ParseError& e) {

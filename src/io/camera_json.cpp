@@ -354,6 +354,14 @@ CameraList parseCameraList(const std::string& text, const std::string& file) {
     if (root.contains("Content_name") && root.at("Content_name").is_string()) {
         list.content_name = root.at("Content_name").get<std::string>();
     }
+    if (root.contains("Frames_number")) {
+        const json& frames = root.at("Frames_number");
+        if (!frames.is_number_integer() || frames.get<long long>() < 1 ||
+            frames.get<long long>() > (1 << 24)) {
+            throw Error(file, "Frames_number", shortDump(frames), "expected a whole number >= 1");
+        }
+        list.frames = frames.get<int>();
+    }
     std::set<std::string> names;
     for (std::size_t i = 0; i < cameras.size(); ++i) {
         CameraEntry entry = readCamera(file, cameras[i], i);
@@ -433,7 +441,7 @@ std::string cameraListText(const CameraList& list) {
     root["Version"] = "4.0";
     root["Content_name"] = list.content_name;
     root["Fps"] = 30;
-    root["Frames_number"] = 1;
+    root["Frames_number"] = list.frames;
     root["cameras"] = std::move(cameras);
     return root.dump(1) + "\n";
 }

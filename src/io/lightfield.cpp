@@ -120,14 +120,32 @@ fs::path cameraFileOf(const fs::path& dir_or_file) {
     return dir_or_file;
 }
 
-fs::path colorFileOf(const fs::path& dir, const CameraEntry& entry) {
-    if (!entry.color_file.empty()) return dir / entry.color_file;
+std::string frameFileName(const std::string& pattern, std::size_t frame) {
+    const std::size_t at = pattern.find('%');
+    if (at == std::string::npos) return pattern;
+    std::size_t end = at + 1;
+    int width = 0;
+    if (end < pattern.size() && pattern[end] == '0') ++end;
+    if (end < pattern.size() && std::isdigit(static_cast<unsigned char>(pattern[end]))) {
+        width = pattern[end++] - '0';
+    }
+    if (end >= pattern.size() || pattern[end] != 'd' ||
+        pattern.find('%', end) != std::string::npos) {
+        throw Error(pattern, "frame pattern", pattern, "expected one %d or %0Nd");
+    }
+    std::string number = std::to_string(frame);
+    if (int(number.size()) < width) number.insert(0, std::size_t(width) - number.size(), '0');
+    return pattern.substr(0, at) + number + pattern.substr(end + 1);
+}
+
+fs::path colorFileOf(const fs::path& dir, const CameraEntry& entry, std::size_t frame) {
+    if (!entry.color_file.empty()) return dir / frameFileName(entry.color_file, frame);
     const std::string& n = entry.camera.name;
     return firstExisting(dir, {n + "_color.png", n + ".png"});
 }
 
-fs::path depthFileOf(const fs::path& dir, const CameraEntry& entry) {
-    if (!entry.depth_file.empty()) return dir / entry.depth_file;
+fs::path depthFileOf(const fs::path& dir, const CameraEntry& entry, std::size_t frame) {
+    if (!entry.depth_file.empty()) return dir / frameFileName(entry.depth_file, frame);
     const std::string& n = entry.camera.name;
     return firstExisting(dir, {n + "_depth.exr", n + "_depth16.png", n + "_depth.png"});
 }
@@ -136,9 +154,10 @@ Image loadColor(const fs::path& file, const CameraEntry& entry, std::size_t fram
     const int bits = entry.bit_depth_color;
     if (isYuvFile(file)) {
         const YuvFormat format{entry.camera.width, entry.camera.height, bits, entry.color_chroma};
+        // Values beyond [0, 1] (a 4:2:0 decode leaves the gamut beside colour edges) are kept,
+        // so that converting the light field back gives the same codes.
         Image rgb = yuvToRgb(readYuvFrame(file, format, frame), entry.yuv);
-        // Codes beyond the nominal range (limited-range head- and footroom) are clipped.
-        for (float& v : rgb.pixels) v = srgbToLinear(std::clamp(v, 0.0f, 1.0f));
+        for (float& v : rgb.pixels) v = srgbToLinear(v);
         return rgb;
     }
     const StoredImage stored =
@@ -261,8 +280,14 @@ LightField loadLightField(const fs::path& dir_or_file, const std::vector<std::st
             throwIfInterrupted();
             View& v = lf.views[i];
             v.entry = list.cameras[i];
-            v.color = loadColor(colorFileOf(lf.dir, v.entry), v.entry, frame);
-            v.depth = loadDepth(depthFileOf(lf.dir, v.entry), v.entry, v.invalid_depth, frame);
+            // A video file holds every frame; an image sequence has a file per frame.
+            const auto in_file = [&](const std::string& name) -> std::size_t {
+                return isYuvFile(name) ? frame : 0;
+            };
+            v.color = loadColor(colorFileOf(lf.dir, v.entry, frame), v.entry,
+                                in_file(v.entry.color_file));
+            v.depth = loadDepth(depthFileOf(lf.dir, v.entry, frame), v.entry, v.invalid_depth,
+                                in_file(v.entry.depth_file));
         } catch (...) {
             errors[i] = std::current_exception();
         }

@@ -1,0 +1,209 @@
+// odibr convert SRC --to yuv|png|exr --out DIR [--frames START:COUNT]: a light field (video or
+// still) rewritten with its colour and depth in another format, cameras.json to match.
+
+#include <algorithm>
+#include <cstdio>
+#include <memory>
+
+#include "commands.h"
+#include "odibr/camera_json.h"
+#include "odibr/error.h"
+#include "odibr/image_io.h"
+#include "odibr/lightfield.h"
+#include "odibr/yuv.h"
+#include "options.h"
+
+namespace odibr::cli {
+
+namespace fs = std::filesystem;
+
+namespace {
+
+enum class Target { Yuv, Png, Exr };
+
+struct ConvertArgs {
+    std::string source, to, out, frames;
+    int color_bits = 0;  // YUV colour bit depth; 0 = the source's BitDepthColor
+};
+
+struct FrameRange {
+    std::size_t start = 0, count = 0;
+};
+
+// sRGB encoding that keeps negative values (on the linear segment) instead of clipping them.
+Image encoded(const Image& linear) {
+    Image out = linear;
+    for (float& v : out.pixels) v = v < 0 ? 12.92f * v : linearToSrgb(v);
+    return out;
+}
+
+bool isYuv(const std::string& name) {
+    return fs::path(name).extension() == ".yuv";
+}
+
+// Frames the light field holds: a video file's own count, else Frames_number.
+std::size_t framesOf(const fs::path& dir, const CameraList& list) {
+    const CameraEntry& first = list.cameras.front();
+    if (!isYuv(first.color_file)) return std::size_t(list.frames);
+    const YuvFormat format{first.camera.width, first.camera.height, first.bit_depth_color,
+                           first.color_chroma};
+    return yuvFrameCount(colorFileOf(dir, first), format);
+}
+
+FrameRange parseFrames(const std::string& text, std::size_t available) {
+    if (text.empty()) return {0, available};
+    const std::vector<std::string> parts = splitList(text, ':');
+    std::size_t start = 0, count = 0;
+    try {
+        if (parts.size() != 2) throw std::invalid_argument(text);
+        std::size_t used = 0;
+        start = std::stoul(parts[0], &used);
+        if (used != parts[0].size()) throw std::invalid_argument(text);
+        count = std::stoul(parts[1], &used);
+        if (used != parts[1].size() || count == 0) throw std::invalid_argument(text);
+    } catch (const std::exception&) {
+        throw Error("", "--frames", text, "expected START:COUNT with COUNT >= 1");
+    }
+    if (start + count > available) {
+        throw Error("", "--frames", text,
+                    "the light field has " + std::to_string(available) + " frames");
+    }
+    return {start, count};
+}
+
+std::string yuvName(const std::string& base, int width, int height, const char* chroma, int bits) {
+    return base + "_" + std::to_string(width) + "x" + std::to_string(height) + "_yuv" + chroma +
+           "p" + (bits > 8 ? std::to_string(bits) + "le" : std::string()) + ".yuv";
+}
+
+// The depth map as integer codes at `bits` in [0, 1] values of a 16-bit PNG; 0 = invalid.
+Image depthCodes(const Image& depth, const CameraEntry& entry, int bits) {
+    Image codes(depth.width, depth.height, 1);
+    const Camera& cam = entry.camera;
+    for (std::size_t p = 0; p < depth.pixels.size(); ++p) {
+        const float z = depth.pixels[p];
+        const std::uint32_t code =
+            isValidDepth(z)
+                ? quantizeDepth(z, bits, cam.depth_near, cam.depth_far, entry.depth_quantization)
+                : 0;
+        codes.pixels[p] = float(code) / 65535.0f;
+    }
+    return codes;
+}
+
+// One camera's frames, converted; returns its entry in the new cameras.json.
+CameraEntry convertCamera(const fs::path& dir, const CameraEntry& source, FrameRange range,
+                          Target target, int color_bits, const fs::path& out) {
+    const Camera& cam = source.camera;
+    CameraEntry entry = source;
+    std::vector<YuvFrame> colour_frames, depth_frames;
+    bool any_invalid = false;
+    const bool sequence = range.count > 1;
+    const int depth_bits = source.bit_depth_depth;
+    for (std::size_t k = 0; k < range.count; ++k) {
+        const std::size_t frame = range.start + k;
+        const auto in_file = [&](const std::string& name) { return isYuv(name) ? frame : 0; };
+        const Image colour =
+            loadColor(colorFileOf(dir, source, frame), source, in_file(source.color_file));
+        std::size_t invalid = 0;
+        const Image depth =
+            loadDepth(depthFileOf(dir, source, frame), source, invalid, in_file(source.depth_file));
+        any_invalid = any_invalid || invalid > 0;
+        if (target == Target::Yuv) {
+            colour_frames.push_back(rgbToYuv(encoded(colour), color_bits, source.yuv));
+            depth_frames.push_back(depthToYuv(depth, depth_bits, source.depth_chroma,
+                                              cam.depth_near, cam.depth_far,
+                                              source.depth_quantization));
+            continue;
+        }
+        const std::string suffix = sequence ? "_" + frameFileName("%04d", k) : std::string();
+        if (target == Target::Png) {
+            writeImageFile(out / (cam.name + "_color" + suffix + ".png"), encoded(colour),
+                           SampleType::Uint16);
+            writeImageFile(out / (cam.name + "_depth" + suffix + ".png"),
+                           depthCodes(depth, source, depth_bits), SampleType::Uint16);
+        } else {
+            writeImageFile(out / (cam.name + "_color" + suffix + ".exr"), colour,
+                           SampleType::Float);
+            writeImageFile(out / (cam.name + "_depth" + suffix + ".exr"), depth, SampleType::Float);
+        }
+    }
+    const std::string pattern = sequence ? "_%04d" : "";
+    switch (target) {
+        case Target::Yuv: {
+            entry.color_file =
+                yuvName(cam.name + "_texture", cam.width, cam.height, "420", color_bits);
+            entry.bit_depth_color = color_bits;
+            entry.depth_file =
+                yuvName(cam.name + "_depth", cam.width, cam.height,
+                        source.depth_chroma == ChromaFormat::Yuv400 ? "400" : "420", depth_bits);
+            writeYuvFile(out / entry.color_file, colour_frames);
+            writeYuvFile(out / entry.depth_file, depth_frames);
+            break;
+        }
+        case Target::Png:
+            entry.color_file = cam.name + "_color" + pattern + ".png";
+            entry.depth_file = cam.name + "_depth" + pattern + ".png";
+            entry.bit_depth_color = 16;
+            break;
+        case Target::Exr:
+            entry.color_file = cam.name + "_color" + pattern + ".exr";
+            entry.depth_file = cam.name + "_depth" + pattern + ".exr";
+            break;
+    }
+    entry.bit_depth_depth = depth_bits;
+    entry.has_invalid_depth = source.has_invalid_depth || any_invalid;
+    // Depth is loaded as planar z for perspective cameras, distance for equirectangular ones.
+    entry.depth_is_distance = cam.projection == Projection::Equirectangular;
+    return entry;
+}
+
+int runConvert(const ConvertArgs& args) {
+    const Target target = args.to == "yuv"   ? Target::Yuv
+                          : args.to == "png" ? Target::Png
+                                             : Target::Exr;
+    const fs::path camera_file = cameraFileOf(args.source);
+    const CameraList list = readCameraList(camera_file);
+    const fs::path dir = camera_file.parent_path();
+    const FrameRange range = parseFrames(args.frames, framesOf(dir, list));
+    const fs::path out(args.out);
+    if (fs::exists(out) && !fs::is_directory(out)) {
+        throw Error(out.string(), "--out", out.string(), "exists and is not a folder");
+    }
+    if (fs::exists(out / "cameras.json") && fs::equivalent(out / "cameras.json", camera_file)) {
+        throw Error(out.string(), "--out", out.string(), "is the source light field's folder");
+    }
+    fs::create_directories(out);
+    CameraList converted = list;
+    converted.frames = int(range.count);
+    for (std::size_t i = 0; i < list.cameras.size(); ++i) {
+        const int bits = args.color_bits ? args.color_bits : list.cameras[i].bit_depth_color;
+        converted.cameras[i] = convertCamera(dir, list.cameras[i], range, target, bits, out);
+        std::printf("%s: %zu frames\n", list.cameras[i].camera.name.c_str(), range.count);
+    }
+    // Last, so that a folder without cameras.json is visibly incomplete.
+    writeCameraList(out / "cameras.json", converted);
+    return 0;
+}
+
+}  // namespace
+
+Subcommand addConvert(CLI::App& app) {
+    auto* sub = app.add_subcommand(
+        "convert", "Rewrite a light field's colour and depth as YUV video, PNG or EXR");
+    auto args = std::make_shared<ConvertArgs>();
+    sub->add_option("SRC", args->source, "Light field folder (or its cameras.json)")->required();
+    sub->add_option("--to", args->to,
+                    "yuv (raw planar video files), png (16-bit colour and depth codes) or exr "
+                    "(float linear colour, depth in metres)")
+        ->required()
+        ->check(CLI::IsMember({"yuv", "png", "exr"}));
+    sub->add_option("--out", args->out, "Output folder")->required();
+    sub->add_option("--frames", args->frames, "START:COUNT (default: every frame)");
+    sub->add_option("--color-bits", args->color_bits,
+                    "YUV colour bit depth (default: the source's BitDepthColor; 16 after --to png)")
+        ->check(CLI::Range(8, 16));
+    return {sub, [args]() { return runConvert(*args); }};
+}
+
+}  // namespace odibr::cli

@@ -13,6 +13,8 @@
 #include <utility>
 #include <vector>
 
+#include <nlohmann/json.hpp>
+
 #include "odibr/camera_json.h"
 #include "odibr/error.h"
 #include "odibr/image_io.h"
@@ -184,11 +186,12 @@ TEST(Yuv, VideoLightFieldLoadsAndRendersAsItsStills) {
     EXPECT_EQ(from_video.holes, from_stills.holes);
 }
 
-// A video light field of three frames, 8- or 10-bit 4:2:0 colour and 16-bit depth (4:0:0 or
-// 4:2:0). With `block` 2 every pixel's colour is its chroma sample's, so that its R'G'B' stays
-// inside [0, 1], as PNG must store it; with 1 some pixels beside colour edges leave the gamut.
+// A video light field of three frames (or one frame three times, when not `moving`), 8- or 10-bit
+// 4:2:0 colour and 16-bit depth (4:0:0 or 4:2:0). With `block` 2 every pixel's colour is its chroma
+// sample's, so that its R'G'B' stays inside [0, 1], as PNG must store it; with 1 some pixels beside
+// colour edges leave the gamut.
 void writeVideoLightField(const fs::path& dir, int colour_bits, ChromaFormat depth_chroma,
-                          int block) {
+                          int block, bool moving = true) {
     fs::create_directories(dir);
     CameraSettings settings;
     settings.width = 24, settings.height = 18;
@@ -204,7 +207,8 @@ void writeVideoLightField(const fs::path& dir, int colour_bits, ChromaFormat dep
         e.depth_chroma = depth_chroma;
         e.has_invalid_depth = true;
         std::vector<YuvFrame> colour, depth;
-        for (int f = 0; f < 3; ++f) {
+        for (int frame = 0; frame < 3; ++frame) {
+            const int f = moving ? frame : 0;
             colour.push_back(
                 rgbToYuv(testColours(24, 18, f + int(cam.C.y() * 10), block), colour_bits, e.yuv));
             Image z(24, 18, 1);
@@ -272,6 +276,54 @@ TEST(YuvConvert, RoundTripsThroughPngAndExrAreLossless) {
         EXPECT_NE(past.err.find("--frames"), std::string::npos) << past.err;
         EXPECT_NE(past.err.find("3 frames"), std::string::npos) << past.err;
         EXPECT_FALSE(fs::exists(dir / "past"));
+    }
+}
+
+// render --frames: a static sequence gives identical frames, and each frame of a moving one is
+// the render of that frame alone as a still light field.
+TEST(YuvRender, FramesRenderAsTheirStillsAndStaticOnesRepeat) {
+    const ScratchDir dir("yuv-render");
+    writeVideoLightField(dir / "static", 10, ChromaFormat::Yuv420, 1, false);
+    const std::string views = (dir / "static" / "cameras.json").string();
+    const auto still_run = runOdibr("render " + (dir / "static").string() + " --views " + views +
+                                    " --frames 0:3 --out " + (dir / "static-out").string());
+    ASSERT_EQ(still_run.exit_code, 0) << still_run.err;
+    EXPECT_NE(still_run.out.find("frame 3/3"), std::string::npos) << still_run.out;
+    EXPECT_NE(still_run.out.find("frames/min"), std::string::npos);
+    const CameraList out = readCameraList(dir / "static-out" / "cameras.json");
+    EXPECT_EQ(out.frames, 3);
+    for (const CameraEntry& e : out.cameras) {
+        const std::string first = bytesOf(dir / "static-out" / frameFileName(e.color_file, 0));
+        EXPECT_FALSE(first.empty());
+        for (std::size_t f = 1; f < 3; ++f) {
+            EXPECT_EQ(bytesOf(dir / "static-out" / frameFileName(e.color_file, f)), first) << f;
+            EXPECT_EQ(bytesOf(dir / "static-out" / frameFileName(e.depth_file, f)),
+                      bytesOf(dir / "static-out" / frameFileName(e.depth_file, 0)));
+        }
+    }
+    const auto report = nlohmann::json::parse(readText(dir / "static-out" / "report.json"));
+    ASSERT_EQ(report["frames"].size(), 3u);
+    EXPECT_EQ(report["frames"][2]["frame"], 2);
+    // The output is itself a video light field of image sequences.
+    EXPECT_EQ(loadLightField(dir / "static-out", {}, 2).views.size(), out.cameras.size());
+
+    writeVideoLightField(dir / "moving", 10, ChromaFormat::Yuv420, 1, true);
+    const auto moving = runOdibr("render " + (dir / "moving").string() + " --views " + views +
+                                 " --frames 1:2 --out " + (dir / "moving-out").string());
+    ASSERT_EQ(moving.exit_code, 0) << moving.err;
+    const auto single = runOdibr("convert " + (dir / "moving").string() +
+                                 " --to exr --frames 2:1 --out " + (dir / "frame2").string());
+    ASSERT_EQ(single.exit_code, 0) << single.err;
+    const auto alone = runOdibr("render " + (dir / "frame2").string() + " --views " + views +
+                                " --out " + (dir / "frame2-out").string());
+    ASSERT_EQ(alone.exit_code, 0) << alone.err;
+    for (const CameraEntry& e : out.cameras) {
+        // Output frame 1 of --frames 1:2 is input frame 2.
+        EXPECT_EQ(bytesOf(dir / "moving-out" / (e.camera.name + "_f0001.png")),
+                  bytesOf(dir / "frame2-out" / (e.camera.name + ".png")))
+            << e.camera.name;
+        EXPECT_NE(bytesOf(dir / "moving-out" / (e.camera.name + "_f0000.png")),
+                  bytesOf(dir / "frame2-out" / (e.camera.name + ".png")));
     }
 }
 

@@ -175,15 +175,25 @@ using ViewSink = std::function<void(std::size_t index, const Camera& view, const
 // `odibr render`: the light field loaded from a folder (only `inputs`, when given), its depth
 // edges fixed when the options say so, every view rendered and written to `out` as a light
 // field (cameras.json beside <Name>.png, <Name>_depth.exr, <Name>_holes.png) with report.json.
+// Frames of a video light field, from `start`.
+struct FrameRange {
+    std::size_t start = 0, count = 0;
+};
+
 struct FolderRender {
     std::filesystem::path light_field;
     std::vector<std::string> inputs;
     std::vector<CameraEntry> views;
     std::filesystem::path out;
     bool disk_pattern = false;  // also <Name>_disks.png: whose disk window each pixel sees
-    // Called once set-up is done, and after each view is written.
+    // Video: these frames of the inputs, each view written as <Name>_f0000.png … (numbered
+    // from 0) and cameras.json naming the sequences; none (count 0): the still light field.
+    FrameRange frames;
+    // Called once set-up is done (per frame), after each view is written and after each frame
+    // (its index from 0 and its seconds).
     std::function<void(const RenderReport&)> on_setup;
     std::function<void(const ViewReport&)> on_view;
+    std::function<void(std::size_t frame, double seconds)> on_frame;
 };
 RenderReport renderToFolder(const FolderRender& request, const RenderOptions& options);
 

@@ -26,10 +26,6 @@ struct ConvertArgs {
     int color_bits = 0;  // YUV colour bit depth; 0 = the source's BitDepthColor
 };
 
-struct FrameRange {
-    std::size_t start = 0, count = 0;
-};
-
 // sRGB encoding that keeps negative values (on the linear segment) instead of clipping them.
 Image encoded(const Image& linear) {
     Image out = linear;
@@ -39,36 +35,6 @@ Image encoded(const Image& linear) {
 
 bool isYuv(const std::string& name) {
     return fs::path(name).extension() == ".yuv";
-}
-
-// Frames the light field holds: a video file's own count, else Frames_number.
-std::size_t framesOf(const fs::path& dir, const CameraList& list) {
-    const CameraEntry& first = list.cameras.front();
-    if (!isYuv(first.color_file)) return std::size_t(list.frames);
-    const YuvFormat format{first.camera.width, first.camera.height, first.bit_depth_color,
-                           first.color_chroma};
-    return yuvFrameCount(colorFileOf(dir, first), format);
-}
-
-FrameRange parseFrames(const std::string& text, std::size_t available) {
-    if (text.empty()) return {0, available};
-    const std::vector<std::string> parts = splitList(text, ':');
-    std::size_t start = 0, count = 0;
-    try {
-        if (parts.size() != 2) throw std::invalid_argument(text);
-        std::size_t used = 0;
-        start = std::stoul(parts[0], &used);
-        if (used != parts[0].size()) throw std::invalid_argument(text);
-        count = std::stoul(parts[1], &used);
-        if (used != parts[1].size() || count == 0) throw std::invalid_argument(text);
-    } catch (const std::exception&) {
-        throw Error("", "--frames", text, "expected START:COUNT with COUNT >= 1");
-    }
-    if (start + count > available) {
-        throw Error("", "--frames", text,
-                    "the light field has " + std::to_string(available) + " frames");
-    }
-    return {start, count};
 }
 
 std::string yuvName(const std::string& base, int width, int height, const char* chroma, int bits) {
@@ -165,7 +131,7 @@ int runConvert(const ConvertArgs& args) {
     const fs::path camera_file = cameraFileOf(args.source);
     const CameraList list = readCameraList(camera_file);
     const fs::path dir = camera_file.parent_path();
-    const FrameRange range = parseFrames(args.frames, framesOf(dir, list));
+    const FrameRange range = parseFrameRange(args.frames, framesOfLightField(camera_file));
     const fs::path out(args.out);
     if (fs::exists(out) && !fs::is_directory(out)) {
         throw Error(out.string(), "--out", out.string(), "exists and is not a folder");

@@ -1,6 +1,7 @@
 // odibr render LIGHTFIELD --views VIEWS.json --out DIR: renders virtual views. Options in,
 // the library's pipeline (render.h) out.
 
+#include <chrono>
 #include <cstdio>
 #include <memory>
 #include <set>
@@ -25,7 +26,7 @@ struct RenderArgs {
     int threads = 0;
     std::string max_memory;
     int edge_samples = 3, edge_subdivision = 2;
-    std::string inpaint = "none", debug;
+    std::string inpaint = "none", debug, frames;
     bool fix_edges = false;
     bool cubemap = false;
     std::string view_dependent = "auto", layers;
@@ -78,6 +79,20 @@ int runRender(const RenderArgs& args) {
     request.disk_pattern = parseDebug(args.debug);
     request.views = selectViews(args.views, readCameraList(args.views), splitList(args.only));
     if (args.cubemap) request.views = cubemapFacesOf(request.views);
+    if (!args.frames.empty()) {
+        request.frames = parseFrameRange(args.frames, framesOfLightField(args.light_field));
+    }
+    const auto started = std::chrono::steady_clock::now();
+    request.on_frame = [&](std::size_t frame, double seconds) {
+        const double elapsed =
+            std::chrono::duration<double>(std::chrono::steady_clock::now() - started).count();
+        const double per_minute = 60.0 * double(frame + 1) / elapsed;
+        const double eta = elapsed / double(frame + 1) * double(request.frames.count - frame - 1);
+        std::printf("frame %zu/%zu (input frame %zu): %.3f s, %.1f frames/min, ETA %.0f s\n",
+                    frame + 1, request.frames.count, request.frames.start + frame, seconds,
+                    per_minute, eta);
+        std::fflush(stdout);
+    };
     request.on_setup = [&](const RenderReport& r) {
         std::printf(
             "%zu inputs, %zu views, method %s, %s fall-off, radius %.4f m%s, setup %.3f s\n",
@@ -117,6 +132,9 @@ Subcommand addRender(CLI::App& app) {
         ->capture_default_str();
     sub->add_option("--inputs", args->inputs, "Use only these input cameras (NAME,...)");
     sub->add_option("--only", args->only, "Render only these views (NAME,...)");
+    sub->add_option("--frames", args->frames,
+                    "START:COUNT: render these frames of a video light field, each view as "
+                    "<Name>_f0000.png ... (default: the still light field, frame 0)");
     sub->add_flag("--cubemap", args->cubemap,
                   "Render each view as six 90° faces <Name>_px, _nx, _py, _ny, _pz, _nz");
     sub->add_option("--edge-samples", args->edge_samples,

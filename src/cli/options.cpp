@@ -4,7 +4,10 @@
 #include <map>
 #include <sstream>
 
+#include "odibr/camera_json.h"
 #include "odibr/error.h"
+#include "odibr/lightfield.h"
+#include "odibr/yuv.h"
 
 namespace odibr::cli {
 
@@ -94,6 +97,39 @@ std::string flagOf(const std::string& field) {
     };
     const auto it = flags.find(field);
     return it == flags.end() ? field : it->second;
+}
+
+std::size_t framesOfLightField(const std::filesystem::path& dir_or_file) {
+    const std::filesystem::path camera_file = cameraFileOf(dir_or_file);
+    const CameraList list = readCameraList(camera_file);
+    const CameraEntry& first = list.cameras.front();
+    if (std::filesystem::path(first.color_file).extension() != ".yuv") {
+        return std::size_t(list.frames);
+    }
+    const YuvFormat format{first.camera.width, first.camera.height, first.bit_depth_color,
+                           first.color_chroma};
+    return yuvFrameCount(colorFileOf(camera_file.parent_path(), first), format);
+}
+
+FrameRange parseFrameRange(const std::string& text, std::size_t available) {
+    if (text.empty()) return {0, available};
+    const std::vector<std::string> parts = splitList(text, ':');
+    std::size_t start = 0, count = 0;
+    try {
+        if (parts.size() != 2) throw std::invalid_argument(text);
+        std::size_t used = 0;
+        start = std::stoul(parts[0], &used);
+        if (used != parts[0].size()) throw std::invalid_argument(text);
+        count = std::stoul(parts[1], &used);
+        if (used != parts[1].size() || count == 0) throw std::invalid_argument(text);
+    } catch (const std::exception&) {
+        throw Error("", "--frames", text, "expected START:COUNT with COUNT >= 1");
+    }
+    if (start + count > available) {
+        throw Error("", "--frames", text,
+                    "the light field has " + std::to_string(available) + " frames");
+    }
+    return {start, count};
 }
 
 std::vector<std::string> splitList(const std::string& text, char separator) {

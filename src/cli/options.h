@@ -3,6 +3,7 @@
 
 #include <tbb/global_control.h>
 
+#include <filesystem>
 #include <memory>
 #include <optional>
 #include <string>
@@ -19,6 +20,12 @@ namespace odibr::cli {
 
 // The whole of `text` as a finite number > 0; nothing when it is anything else.
 [[nodiscard]] std::optional<double> positiveNumber(const std::string& text);
+
+// The frames a light field holds: its video files' own count (from the first camera's colour
+// file), else Frames_number.
+[[nodiscard]] std::size_t framesOfLightField(const std::filesystem::path& dir_or_file);
+// --frames START:COUNT (COUNT >= 1, START + COUNT <= available); "" is every frame.
+[[nodiscard]] FrameRange parseFrameRange(const std::string& text, std::size_t available);
 
 // "auto" → 0 (meaning: choose), else a positive number of metres.
 [[nodiscard]] double parseRadius(const std::string& text);

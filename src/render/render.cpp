@@ -254,43 +254,60 @@ RenderReport renderToFolder(const FolderRender& request, const RenderOptions& op
         throw Error("", "out", request.out.string(), "exists and is not a folder");
     }
     const auto limit = threadLimit(options.threads);
-    const auto start = std::chrono::steady_clock::now();
-    RenderReport report;
-    auto light_field =
-        std::make_shared<LightField>(loadLightField(request.light_field, request.inputs));
-    if (options.fix_edges) report.edge_fix = fixDepthEdges(*light_field);
-    const std::vector<Camera> views = camerasOf(request.views);
-
+    const bool video = request.frames.count > 0;
+    const std::size_t frames = video ? request.frames.count : 1;
     CameraList written;
-    written.content_name = "odibr render of " + light_field->content_name;
-    const std::vector<Camera> inputs = light_field->cameras();
-    const auto write = [&](std::size_t index, const Camera& view, const Film& film,
-                           const ViewReport& view_report) {
-        writeFilm(request.out, view.name, film);
-        if (request.disk_pattern) {
-            BlendSettings blend = options.blend;
-            blend.window.radius = report.radius.radius;
-            writeImageFile(request.out / (view.name + "_disks.png"),
-                           diskPattern(view, inputs, blend.window), SampleType::Uint8);
-        }
-        CameraEntry entry = request.views[index];
-        const FilmFiles files = filmFilesOf(view.name);
-        entry.color_file = files.color;
-        entry.depth_file = files.depth;
-        entry.bit_depth_color = 8;
-        written.cameras.push_back(entry);
-        if (request.on_view) request.on_view(view_report);
-    };
-    const auto on_setup = [&](const RenderReport& so_far) {
-        fs::create_directories(request.out);
-        if (request.on_setup) request.on_setup(so_far);
-    };
-    renderInto(report, std::move(light_field), views, options, start, on_setup, write);
+    written.frames = int(frames);
+    RenderReport first;
+    nlohmann::json frame_reports = nlohmann::json::array();
+    for (std::size_t k = 0; k < frames; ++k) {
+        const auto start = std::chrono::steady_clock::now();
+        RenderReport report;
+        auto light_field = std::make_shared<LightField>(loadLightField(
+            request.light_field, request.inputs, video ? request.frames.start + k : 0));
+        if (options.fix_edges) report.edge_fix = fixDepthEdges(*light_field);
+        const std::vector<Camera> views = camerasOf(request.views);
+        written.content_name = "odibr render of " + light_field->content_name;
+        const std::vector<Camera> inputs = light_field->cameras();
+        // Frame k of a view is <Name>_f<k>; cameras.json names the sequence.
+        const std::string suffix = video ? "_f" + frameFileName("%04d", k) : "";
+        const auto write = [&](std::size_t index, const Camera& view, const Film& film,
+                               const ViewReport& view_report) {
+            writeFilm(request.out, view.name + suffix, film);
+            if (request.disk_pattern) {
+                BlendSettings blend = options.blend;
+                blend.window.radius = report.radius.radius;
+                writeImageFile(request.out / (view.name + suffix + "_disks.png"),
+                               diskPattern(view, inputs, blend.window), SampleType::Uint8);
+            }
+            if (k == 0) {
+                CameraEntry entry = request.views[index];
+                const FilmFiles files = filmFilesOf(view.name + (video ? "_f%04d" : ""));
+                entry.color_file = files.color;
+                entry.depth_file = files.depth;
+                entry.bit_depth_color = 8;
+                written.cameras.push_back(entry);
+            }
+            if (request.on_view) request.on_view(view_report);
+        };
+        const auto on_setup = [&](const RenderReport& so_far) {
+            fs::create_directories(request.out);
+            if (request.on_setup) request.on_setup(so_far);
+        };
+        renderInto(report, std::move(light_field), views, options, start, on_setup, write);
+        const double seconds = secondsSince(start);
+        frame_reports.push_back({{"frame", request.frames.start + k},
+                                 {"setup_seconds", report.setup_seconds},
+                                 {"seconds", seconds}});
+        if (k == 0) first = report;
+        if (video && request.on_frame) request.on_frame(k, seconds);
+    }
     writeCameraList(request.out / "cameras.json", written);
-    nlohmann::json json = reportObject(report);
+    nlohmann::json json = reportObject(first);
     if (request.disk_pattern) json["debug"] = {"disk-pattern"};
+    if (video) json["frames"] = frame_reports;
     writeTextAtomically(request.out / "report.json", json.dump(1) + "\n");
-    return report;
+    return first;
 }
 
 std::string reportJson(const RenderReport& report) {

@@ -223,6 +223,13 @@ void writeVideoLightField(const fs::path& dir, int colour_bits, ChromaFormat dep
     writeCameraList(dir / "cameras.json", list);
 }
 
+// Frames in the first camera's YUV colour file.
+std::size_t framesOfVideo(const fs::path& dir) {
+    const CameraEntry e = readCameraList(dir / "cameras.json").cameras.front();
+    return yuvFrameCount(dir / e.color_file, {e.camera.width, e.camera.height, e.bit_depth_color,
+                                              ChromaFormat::Yuv420});
+}
+
 std::string bytesOf(const fs::path& file) {
     std::ifstream in(file, std::ios::binary);
     return std::string(std::istreambuf_iterator<char>(in), {});
@@ -324,6 +331,37 @@ TEST(YuvRender, FramesRenderAsTheirStillsAndStaticOnesRepeat) {
             << e.camera.name;
         EXPECT_NE(bytesOf(dir / "moving-out" / (e.camera.name + "_f0000.png")),
                   bytesOf(dir / "frame2-out" / (e.camera.name + ".png")));
+    }
+
+    // --out-format yuv: the same frames as raw video, read back as a video light field.
+    const auto as_yuv =
+        runOdibr("render " + (dir / "moving").string() + " --views " + views +
+                 " --frames 1:2 --out-format yuv --out " + (dir / "moving-yuv").string());
+    ASSERT_EQ(as_yuv.exit_code, 0) << as_yuv.err;
+    const CameraList yuv_list = readCameraList(dir / "moving-yuv" / "cameras.json");
+    EXPECT_EQ(yuv_list.frames, 2);
+    EXPECT_EQ(yuv_list.cameras.front().color_file, "v000_texture_24x18_yuv420p10le.yuv");
+    EXPECT_EQ(framesOfVideo(dir / "moving-yuv"), 2u);
+    const LightField rendered = loadLightField(dir / "moving-yuv", {}, 1);
+    const LightField pngs = loadLightField(dir / "moving-out", {}, 1);
+    for (std::size_t i = 0; i < rendered.views.size(); ++i) {
+        // The YUV frame is the render's colour in 4:2:0: the 8-bit PNG of the same render,
+        // converted, is within its own rounding (about 2 codes at 10 bits).
+        const CameraEntry& e = yuv_list.cameras[i];
+        const YuvFrame frame =
+            readYuvFrame(dir / "moving-yuv" / e.color_file, {24, 18, 10, ChromaFormat::Yuv420}, 1);
+        const YuvFrame from_png = rgbToYuv(srgbEncoded(pngs.views[i].color), 10, e.yuv);
+        for (const auto& [a, b] :
+             {std::pair{&frame.y, &from_png.y}, std::pair{&frame.u, &from_png.u},
+              std::pair{&frame.v, &from_png.v}}) {
+            for (std::size_t p = 0; p < a->size(); ++p) {
+                ASSERT_LE(std::abs(int((*a)[p]) - int((*b)[p])), 3) << e.camera.name << " " << p;
+            }
+        }
+        for (std::size_t p = 0; p < pngs.views[i].depth.pixels.size(); ++p) {
+            const float a = rendered.views[i].depth.pixels[p], b = pngs.views[i].depth.pixels[p];
+            ASSERT_NEAR(a, b, 2e-4 * b * b + 1e-6) << p;  // 16-bit inverse depth over [0.5, 20]
+        }
     }
 }
 

@@ -189,6 +189,9 @@ struct FolderRender {
     // Video: these frames of the inputs, each view written as <Name>_f0000.png … (numbered
     // from 0) and cameras.json naming the sequences; none (count 0): the still light field.
     FrameRange frames;
+    // Each view's colour and depth as raw YUV files instead (frames appended; 4:2:0 colour and
+    // depth at the first input's bit depths and colour conversion, holes as depth code 0).
+    bool yuv_output = false;
     // Called once set-up is done (per frame), after each view is written and after each frame
     // (its index from 0 and its seconds).
     std::function<void(const RenderReport&)> on_setup;

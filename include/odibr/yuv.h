@@ -9,6 +9,8 @@
 #include <cstddef>
 #include <cstdint>
 #include <filesystem>
+#include <fstream>
+#include <string>
 #include <vector>
 
 #include "odibr/depth_codec.h"
@@ -32,6 +34,10 @@ struct YuvFormat {
     [[nodiscard]] std::size_t frameBytes() const;
 };
 
+// MPEG's file name for such a file: <base>_<W>x<H>_yuv420p10le.yuv (yuv400, p without "le"
+// at 8 bits).
+[[nodiscard]] std::string yuvFileName(const std::string& base, const YuvFormat& format);
+
 // One frame's planes as codes; u and v are empty in 4:0:0.
 struct YuvFrame {
     YuvFormat format;
@@ -48,6 +54,23 @@ struct YuvFrame {
                                     std::size_t index);
 // The frames, in order, as one file written atomically.
 void writeYuvFile(const std::filesystem::path& file, const std::vector<YuvFrame>& frames);
+
+// Frames appended one at a time to a temporary file that becomes `file` on commit() (and is
+// removed if it never does), so that a long sequence need not be held in memory.
+class YuvWriter {
+  public:
+    explicit YuvWriter(std::filesystem::path file);
+    ~YuvWriter();
+    YuvWriter(const YuvWriter&) = delete;
+    YuvWriter& operator=(const YuvWriter&) = delete;
+    void append(const YuvFrame& frame);
+    void commit();
+
+  private:
+    std::filesystem::path m_file, m_temporary;
+    std::ofstream m_out;
+    bool m_committed = false;
+};
 
 struct YuvColour {
     YuvMatrix matrix = YuvMatrix::Bt709;

@@ -37,11 +37,6 @@ bool isYuv(const std::string& name) {
     return fs::path(name).extension() == ".yuv";
 }
 
-std::string yuvName(const std::string& base, int width, int height, const char* chroma, int bits) {
-    return base + "_" + std::to_string(width) + "x" + std::to_string(height) + "_yuv" + chroma +
-           "p" + (bits > 8 ? std::to_string(bits) + "le" : std::string()) + ".yuv";
-}
-
 // The depth map as integer codes at `bits` in [0, 1] values of a 16-bit PNG; 0 = invalid.
 Image depthCodes(const Image& depth, const CameraEntry& entry, int bits) {
     Image codes(depth.width, depth.height, 1);
@@ -97,12 +92,11 @@ CameraEntry convertCamera(const fs::path& dir, const CameraEntry& source, FrameR
     const std::string pattern = sequence ? "_%04d" : "";
     switch (target) {
         case Target::Yuv: {
-            entry.color_file =
-                yuvName(cam.name + "_texture", cam.width, cam.height, "420", color_bits);
+            entry.color_file = yuvFileName(
+                cam.name + "_texture", {cam.width, cam.height, color_bits, ChromaFormat::Yuv420});
             entry.bit_depth_color = color_bits;
-            entry.depth_file =
-                yuvName(cam.name + "_depth", cam.width, cam.height,
-                        source.depth_chroma == ChromaFormat::Yuv400 ? "400" : "420", depth_bits);
+            entry.depth_file = yuvFileName(
+                cam.name + "_depth", {cam.width, cam.height, depth_bits, source.depth_chroma});
             writeYuvFile(out / entry.color_file, colour_frames);
             writeYuvFile(out / entry.depth_file, depth_frames);
             break;

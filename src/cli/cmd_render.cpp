@@ -26,7 +26,7 @@ struct RenderArgs {
     int threads = 0;
     std::string max_memory;
     int edge_samples = 3, edge_subdivision = 2;
-    std::string inpaint = "none", debug, frames;
+    std::string inpaint = "none", debug, frames, out_format = "png";
     bool fix_edges = false;
     bool cubemap = false;
     std::string view_dependent = "auto", layers;
@@ -79,6 +79,7 @@ int runRender(const RenderArgs& args) {
     request.disk_pattern = parseDebug(args.debug);
     request.views = selectViews(args.views, readCameraList(args.views), splitList(args.only));
     if (args.cubemap) request.views = cubemapFacesOf(request.views);
+    request.yuv_output = args.out_format == "yuv";
     if (!args.frames.empty()) {
         request.frames = parseFrameRange(args.frames, framesOfLightField(args.light_field));
     }
@@ -135,6 +136,11 @@ Subcommand addRender(CLI::App& app) {
     sub->add_option("--frames", args->frames,
                     "START:COUNT: render these frames of a video light field, each view as "
                     "<Name>_f0000.png ... (default: the still light field, frame 0)");
+    sub->add_option("--out-format", args->out_format,
+                    "png (8-bit sRGB colour, float EXR depth per view and frame) or yuv (raw "
+                    "4:2:0 colour and depth files per view, frames appended, as the inputs)")
+        ->capture_default_str()
+        ->check(CLI::IsMember({"png", "yuv"}));
     sub->add_flag("--cubemap", args->cubemap,
                   "Render each view as six 90° faces <Name>_px, _nx, _py, _ny, _pz, _nz");
     sub->add_option("--edge-samples", args->edge_samples,

@@ -1,10 +1,11 @@
 #include "odibr/yuv.h"
 
+#include <unistd.h>
+
 #include <algorithm>
 #include <cmath>
 #include <fstream>
 
-#include "odibr/atomic_file.h"
 #include "odibr/error.h"
 
 namespace odibr {
@@ -50,6 +51,12 @@ std::uint16_t codeOf(double value, double max_code) {
 }
 
 }  // namespace
+
+std::string yuvFileName(const std::string& base, const YuvFormat& f) {
+    return base + "_" + std::to_string(f.width) + "x" + std::to_string(f.height) + "_yuv" +
+           (f.chroma == ChromaFormat::Yuv420 ? "420" : "400") + "p" +
+           (f.bits > 8 ? std::to_string(f.bits) + "le" : std::string()) + ".yuv";
+}
 
 std::size_t YuvFormat::frameBytes() const {
     return (planeSamples(*this) + 2 * chromaSamples(*this)) * bytesPerSample();
@@ -106,24 +113,54 @@ YuvFrame readYuvFrame(const fs::path& file, const YuvFormat& format, std::size_t
     return frame;
 }
 
-void writeYuvFile(const fs::path& file, const std::vector<YuvFrame>& frames) {
-    writeAtomically(file, [&](const fs::path& temporary) {
-        std::ofstream out(temporary, std::ios::binary);
-        for (const YuvFrame& frame : frames) {
-            const std::size_t width = frame.format.bytesPerSample();
-            std::vector<unsigned char> raw;
-            raw.reserve(frame.format.frameBytes());
-            for (const auto* plane : {&frame.y, &frame.u, &frame.v}) {
-                for (const std::uint16_t code : *plane) {
-                    raw.push_back(static_cast<unsigned char>(code & 0xFF));
-                    if (width == 2) raw.push_back(static_cast<unsigned char>(code >> 8));
-                }
-            }
-            out.write(reinterpret_cast<const char*>(raw.data()), std::streamsize(raw.size()));
+namespace {
+
+void writeFrame(std::ofstream& out, const YuvFrame& frame) {
+    const std::size_t width = frame.format.bytesPerSample();
+    std::vector<unsigned char> raw;
+    raw.reserve(frame.format.frameBytes());
+    for (const auto* plane : {&frame.y, &frame.u, &frame.v}) {
+        for (const std::uint16_t code : *plane) {
+            raw.push_back(static_cast<unsigned char>(code & 0xFF));
+            if (width == 2) raw.push_back(static_cast<unsigned char>(code >> 8));
         }
-        out.close();
-        if (!out) throw Error(file.string(), "", "", "cannot write file");
-    });
+    }
+    out.write(reinterpret_cast<const char*>(raw.data()), std::streamsize(raw.size()));
+}
+
+}  // namespace
+
+void writeYuvFile(const fs::path& file, const std::vector<YuvFrame>& frames) {
+    YuvWriter writer(file);
+    for (const YuvFrame& frame : frames) writer.append(frame);
+    writer.commit();
+}
+
+YuvWriter::YuvWriter(fs::path file)
+    : m_file(std::move(file)),
+      m_temporary(m_file.parent_path() /
+                  ("." + m_file.filename().string() + ".tmp-" + std::to_string(::getpid()))),
+      m_out(m_temporary, std::ios::binary) {
+    if (!m_out) throw Error(m_file.string(), "", "", "cannot write file");
+}
+
+YuvWriter::~YuvWriter() {
+    if (m_committed) return;
+    m_out.close();
+    std::error_code ignored;
+    fs::remove(m_temporary, ignored);
+}
+
+void YuvWriter::append(const YuvFrame& frame) {
+    writeFrame(m_out, frame);
+    if (!m_out) throw Error(m_file.string(), "", "", "cannot write file");
+}
+
+void YuvWriter::commit() {
+    m_out.close();
+    if (!m_out) throw Error(m_file.string(), "", "", "cannot write file");
+    fs::rename(m_temporary, m_file);
+    m_committed = true;
 }
 
 Image yuvToRgb(const YuvFrame& frame, const YuvColour& colour) {

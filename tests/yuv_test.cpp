@@ -15,6 +15,7 @@
 
 #include <nlohmann/json.hpp>
 
+#include "odibr/camera_convert.h"
 #include "odibr/camera_json.h"
 #include "odibr/error.h"
 #include "odibr/image_io.h"
@@ -363,6 +364,52 @@ TEST(YuvRender, FramesRenderAsTheirStillsAndStaticOnesRepeat) {
             ASSERT_NEAR(a, b, 2e-4 * b * b + 1e-6) << p;  // 16-bit inverse depth over [0.5, 20]
         }
     }
+}
+
+// render --poses: frame k of each view is moved by line k of the trace, added to its own pose.
+TEST(YuvRender, PoseTraceMovesTheViewsPerFrame) {
+    const ScratchDir dir("yuv-poses");
+    writeVideoLightField(dir / "lf", 8, ChromaFormat::Yuv420, 1, false);
+    const fs::path trace = dir / "trace.csv";
+    std::ofstream(trace) << "X,Y,Z,Yaw,Pitch,Roll\n0,0,0,0,0,0\n0.02,0.01,0,4,-2,1\n";
+    const std::string views = (dir / "lf" / "cameras.json").string();
+    const auto run =
+        runOdibr("render " + (dir / "lf").string() + " --views " + views +
+                 " --frames 0:2 --poses " + trace.string() + " --out " + (dir / "out").string());
+    ASSERT_EQ(run.exit_code, 0) << run.err;
+    // The same second pose written into a views file by hand.
+    CameraList moved = readCameraList(views);
+    for (CameraEntry& e : moved.cameras) {
+        const YawPitchRoll a = mpegFromWorldFromCamera(e.camera.R_wc);
+        e.camera.C += Vec3d(0.02, 0.01, 0);
+        e.camera.R_wc = worldFromCameraFromMpeg({a.yaw_deg + 4, a.pitch_deg - 2, a.roll_deg + 1});
+    }
+    writeCameraList(dir / "moved.json", moved);
+    const auto still =
+        runOdibr("render " + (dir / "lf").string() + " --views " + (dir / "moved.json").string() +
+                 " --out " + (dir / "still").string());
+    ASSERT_EQ(still.exit_code, 0) << still.err;
+    const auto unmoved = runOdibr("render " + (dir / "lf").string() + " --views " + views +
+                                  " --out " + (dir / "unmoved").string());
+    ASSERT_EQ(unmoved.exit_code, 0) << unmoved.err;
+    // Camera files keep angles, not matrices: the renders agree to rounding, not bit for bit.
+    const auto same = [&](const fs::path& a, const fs::path& b) {
+        return psnr8(readImageFile(a).image, readImageFile(b).image);
+    };
+    for (const CameraEntry& e : moved.cameras) {
+        const std::string& name = e.camera.name;
+        EXPECT_GE(same(dir / "out" / (name + "_f0000.png"), dir / "unmoved" / (name + ".png")),
+                  60.0);
+        EXPECT_GE(same(dir / "out" / (name + "_f0001.png"), dir / "still" / (name + ".png")), 60.0);
+        EXPECT_LT(same(dir / "out" / (name + "_f0001.png"), dir / "unmoved" / (name + ".png")),
+                  40.0);
+    }
+    // A trace shorter than the frames is refused.
+    const auto short_trace =
+        runOdibr("render " + (dir / "lf").string() + " --views " + views +
+                 " --frames 0:3 --poses " + trace.string() + " --out " + (dir / "short").string());
+    EXPECT_NE(short_trace.exit_code, 0);
+    EXPECT_NE(short_trace.err.find("poses"), std::string::npos) << short_trace.err;
 }
 
 }  // namespace

@@ -33,6 +33,9 @@ struct Pose {
 
 // The camera `model` moved to a pose.
 [[nodiscard]] Camera cameraAtPose(const Camera& model, const Pose& pose, const std::string& name);
+// The camera moved by a pose, as RVS applies a trace to its views: position and yaw, pitch and
+// roll each added to the camera's own.
+[[nodiscard]] Camera cameraMovedBy(const Camera& camera, const Pose& pose);
 
 // Six 90° faces of an equirectangular view, each width/4 pixels square: colour interpolated
 // bilinearly, depth taken from the nearest pixel (never mixed across an edge) and made planar.

@@ -21,6 +21,7 @@
 #include "odibr/film.h"
 #include "odibr/inpaint.h"
 #include "odibr/lightfield.h"
+#include "odibr/play.h"
 #include "odibr/preprocess.h"
 #include "odibr/renderer.h"
 #include "odibr/view_dependent.h"
@@ -192,6 +193,9 @@ struct FolderRender {
     // Each view's colour and depth as raw YUV files instead (frames appended; 4:2:0 colour and
     // depth at the first input's bit depths and colour conversion, holes as depth code 0).
     bool yuv_output = false;
+    // With frames: output frame k moves every view by poses[k] (cameraMovedBy); none: views
+    // stay.
+    std::vector<Pose> poses;
     // Called once set-up is done (per frame), after each view is written and after each frame
     // (its index from 0 and its seconds).
     std::function<void(const RenderReport&)> on_setup;

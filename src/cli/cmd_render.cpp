@@ -26,7 +26,7 @@ struct RenderArgs {
     int threads = 0;
     std::string max_memory;
     int edge_samples = 3, edge_subdivision = 2;
-    std::string inpaint = "none", debug, frames, out_format = "png";
+    std::string inpaint = "none", debug, frames, out_format = "png", poses;
     bool fix_edges = false;
     bool cubemap = false;
     std::string view_dependent = "auto", layers;
@@ -80,6 +80,12 @@ int runRender(const RenderArgs& args) {
     request.views = selectViews(args.views, readCameraList(args.views), splitList(args.only));
     if (args.cubemap) request.views = cubemapFacesOf(request.views);
     request.yuv_output = args.out_format == "yuv";
+    if (!args.poses.empty()) {
+        if (args.frames.empty()) {
+            throw Error(args.poses, "--poses", args.poses, "needs --frames (a pose per frame)");
+        }
+        request.poses = readPoseTrace(args.poses);
+    }
     if (!args.frames.empty()) {
         request.frames = parseFrameRange(args.frames, framesOfLightField(args.light_field));
     }
@@ -136,6 +142,9 @@ Subcommand addRender(CLI::App& app) {
     sub->add_option("--frames", args->frames,
                     "START:COUNT: render these frames of a video light field, each view as "
                     "<Name>_f0000.png ... (default: the still light field, frame 0)");
+    sub->add_option("--poses", args->poses,
+                    "MPEG pose trace (X,Y,Z,Yaw,Pitch,Roll per line): frame k of every view is "
+                    "moved by line k, added to the view's own pose as RVS does");
     sub->add_option("--out-format", args->out_format,
                     "png (8-bit sRGB colour, float EXR depth per view and frame) or yuv (raw "
                     "4:2:0 colour and depth files per view, frames appended, as the inputs)")

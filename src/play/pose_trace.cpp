@@ -76,4 +76,11 @@ Camera cameraAtPose(const Camera& model, const Pose& pose, const std::string& na
     return camera;
 }
 
+Camera cameraMovedBy(const Camera& camera, const Pose& pose) {
+    const YawPitchRoll own = mpegFromWorldFromCamera(camera.R_wc);
+    const YawPitchRoll sum{own.yaw_deg + pose.angles.yaw_deg, own.pitch_deg + pose.angles.pitch_deg,
+                           own.roll_deg + pose.angles.roll_deg};
+    return cameraAtPose(camera, {camera.C + pose.position, sum}, camera.name);
+}
+
 }  // namespace odibr

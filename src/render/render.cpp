@@ -286,6 +286,10 @@ RenderReport renderToFolder(const FolderRender& request, const RenderOptions& op
     const auto limit = threadLimit(options.threads);
     const bool video = request.frames.count > 0;
     const std::size_t frames = video ? request.frames.count : 1;
+    if (!request.poses.empty() && request.poses.size() < frames) {
+        throw Error("", "poses", std::to_string(request.poses.size()) + " poses",
+                    "expected one per rendered frame (" + std::to_string(frames) + ")");
+    }
     CameraList written;
     written.frames = int(frames);
     // Per view, its colour and depth files when the output is YUV.
@@ -300,7 +304,10 @@ RenderReport renderToFolder(const FolderRender& request, const RenderOptions& op
         auto light_field = std::make_shared<LightField>(loadLightField(
             request.light_field, request.inputs, video ? request.frames.start + k : 0));
         if (options.fix_edges) report.edge_fix = fixDepthEdges(*light_field);
-        const std::vector<Camera> views = camerasOf(request.views);
+        std::vector<Camera> views = camerasOf(request.views);
+        if (!request.poses.empty()) {
+            for (Camera& view : views) view = cameraMovedBy(view, request.poses[k]);
+        }
         written.content_name = "odibr render of " + light_field->content_name;
         const std::vector<Camera> inputs = light_field->cameras();
         // Frame k of a view is <Name>_f<k>; cameras.json names the sequence.

@@ -6,6 +6,7 @@
 #include <memory>
 
 #include "commands.h"
+#include "nerf_import.h"
 #include "odibr/camera_json.h"
 #include "odibr/error.h"
 #include "odibr/image_io.h"
@@ -119,6 +120,14 @@ CameraEntry convertCamera(const fs::path& dir, const CameraEntry& source, FrameR
 }
 
 int runConvert(const ConvertArgs& args) {
+    if (fs::path(args.source).filename() == "transforms.json") {
+        if (!args.to.empty() || !args.frames.empty()) {
+            throw Error(args.source, "--to", args.to, "a transforms.json is imported as it is");
+        }
+        importTransforms(args.source, args.out);
+        return 0;
+    }
+    if (args.to.empty()) throw Error("", "--to", "", "expected yuv, png or exr");
     const Target target = args.to == "yuv"   ? Target::Yuv
                           : args.to == "png" ? Target::Png
                                              : Target::Exr;
@@ -150,13 +159,16 @@ int runConvert(const ConvertArgs& args) {
 
 Subcommand addConvert(CLI::App& app) {
     auto* sub = app.add_subcommand(
-        "convert", "Rewrite a light field's colour and depth as YUV video, PNG or EXR");
+        "convert",
+        "Rewrite a light field's colour and depth as YUV video, PNG or EXR, or import a NeRF "
+        "transforms.json");
     auto args = std::make_shared<ConvertArgs>();
-    sub->add_option("SRC", args->source, "Light field folder (or its cameras.json)")->required();
+    sub->add_option("SRC", args->source,
+                    "Light field folder (or its cameras.json), or a transforms.json to import")
+        ->required();
     sub->add_option("--to", args->to,
                     "yuv (raw planar video files), png (16-bit colour and depth codes) or exr "
                     "(float linear colour, depth in metres)")
-        ->required()
         ->check(CLI::IsMember({"yuv", "png", "exr"}));
     sub->add_option("--out", args->out, "Output folder")->required();
     sub->add_option("--frames", args->frames, "START:COUNT (default: every frame)");

@@ -334,13 +334,15 @@ void bindLightField(py::module_& m) {
 
     m.def(
         "load_light_field",
-        [](const fs::path& dir, const std::vector<std::string>& inputs) {
+        [](const fs::path& dir, const std::vector<std::string>& inputs, std::size_t frame) {
             py::gil_scoped_release release;
-            return LightFieldHandle{std::make_shared<LightField>(loadLightField(dir, inputs))};
+            return LightFieldHandle{
+                std::make_shared<LightField>(loadLightField(dir, inputs, frame))};
         },
-        py::arg("path"), py::arg("inputs") = std::vector<std::string>{},
+        py::arg("path"), py::arg("inputs") = std::vector<std::string>{}, py::arg("frame") = 0,
         "Loads a light field from a folder holding cameras.json (or that file's path); "
-        "`inputs` names the cameras to keep (default: all).");
+        "`inputs` names the cameras to keep (default: all); `frame` picks the frame of a video "
+        "light field (raw YUV files or image sequences).");
 }
 
 // ---- rendering -------------------------------------------------------------------------------

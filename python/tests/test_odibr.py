@@ -223,6 +223,10 @@ def test_errors_name_the_input(tmp_path, light_field):
         odibr.read_cameras(tmp_path / "no_such.json")
     with pytest.raises(odibr.Error, match="camera = v999"):
         odibr.load_light_field(SAMPLE, inputs=["v999"])
+    # A still light field holds one frame.
+    assert len(odibr.load_light_field(SAMPLE, frame=0)) == len(light_field)
+    with pytest.raises(odibr.Error, match="frame = 3"):
+        odibr.load_light_field(SAMPLE, frame=3)
     with pytest.raises(odibr.Error, match="method = bogus"):
         odibr.Renderer(light_field, method="bogus")
     with pytest.raises(odibr.Error, match="zband"):

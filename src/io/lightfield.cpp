@@ -273,6 +273,12 @@ LightField loadLightField(const fs::path& dir_or_file, const std::vector<std::st
         list.cameras = std::move(kept);
     }
 
+    // Raw video files count their own frames (readYuvFrame checks); image sequences and stills
+    // hold Frames_number.
+    if (!isYuvFile(list.cameras.front().color_file) && frame >= std::size_t(list.frames)) {
+        throw Error(camera_file.string(), "frame", std::to_string(frame),
+                    "the light field has " + std::to_string(list.frames) + " frames");
+    }
     lf.views.resize(list.cameras.size());
     std::vector<std::exception_ptr> errors(list.cameras.size());
     tbb::parallel_for(std::size_t(0), list.cameras.size(), [&](std::size_t i) {

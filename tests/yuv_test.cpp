@@ -285,6 +285,24 @@ TEST(YuvConvert, RoundTripsThroughPngAndExrAreLossless) {
         EXPECT_NE(past.err.find("3 frames"), std::string::npos) << past.err;
         EXPECT_FALSE(fs::exists(dir / "past"));
     }
+    // A truncated file of the last camera fails convert and render before either writes.
+    const ScratchDir dir("yuv-truncated");
+    writeVideoLightField(dir / "src", 10, ChromaFormat::Yuv420, 2);
+    const CameraList source = readCameraList(dir / "src" / "cameras.json");
+    const fs::path cut = dir / "src" / source.cameras.back().depth_file;
+    fs::resize_file(cut, fs::file_size(cut) - 7);
+    const auto convert =
+        runOdibr("convert " + (dir / "src").string() + " --to png --out " + (dir / "png").string());
+    EXPECT_NE(convert.exit_code, 0);
+    EXPECT_NE(convert.err.find(cut.filename().string()), std::string::npos) << convert.err;
+    EXPECT_NE(convert.err.find("bytes each"), std::string::npos) << convert.err;
+    EXPECT_FALSE(fs::exists(dir / "png"));
+    const auto render = runOdibr("render " + (dir / "src").string() + " --views " +
+                                 (dir / "src" / "cameras.json").string() + " --frames 0:2 --out " +
+                                 (dir / "render").string());
+    EXPECT_NE(render.exit_code, 0);
+    EXPECT_NE(render.err.find(cut.filename().string()), std::string::npos) << render.err;
+    EXPECT_FALSE(fs::exists(dir / "render"));
 }
 
 // render --frames: a static sequence gives identical frames, and each frame of a moving one is

@@ -4,6 +4,7 @@
 #include <algorithm>
 #include <cstdio>
 #include <memory>
+#include <utility>
 
 #include "commands.h"
 #include "nerf_import.h"
@@ -141,6 +142,22 @@ int runConvert(const ConvertArgs& args) {
     }
     if (fs::exists(out / "cameras.json") && fs::equivalent(out / "cameras.json", camera_file)) {
         throw Error(out.string(), "--out", out.string(), "is the source light field's folder");
+    }
+    // Every video file must hold the frames asked for, before anything is written.
+    for (const CameraEntry& e : list.cameras) {
+        const Camera& c = e.camera;
+        const std::pair<std::string, YuvFormat> files[] = {
+            {e.color_file, {c.width, c.height, e.bit_depth_color, e.color_chroma}},
+            {e.depth_file, {c.width, c.height, e.bit_depth_depth, e.depth_chroma}}};
+        for (const auto& [name, format] : files) {
+            if (!isYuv(name)) continue;
+            const std::size_t held = yuvFrameCount(dir / name, format);
+            if (held < range.start + range.count) {
+                throw Error(
+                    (dir / name).string(), "frames", std::to_string(held),
+                    "fewer than the " + std::to_string(range.start + range.count) + " asked for");
+            }
+        }
     }
     fs::create_directories(out);
     CameraList converted = list;

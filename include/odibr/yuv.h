@@ -34,6 +34,9 @@ struct YuvFormat {
     [[nodiscard]] std::size_t frameBytes() const;
 };
 
+// Whether a file is raw YUV video (by its extension, .yuv in any case).
+[[nodiscard]] bool isYuvFile(const std::filesystem::path& file);
+
 // MPEG's file name for such a file: <base>_<W>x<H>_yuv420p10le.yuv (yuv400, p without "le"
 // at 8 bits).
 [[nodiscard]] std::string yuvFileName(const std::string& base, const YuvFormat& format);

@@ -35,10 +35,6 @@ Image encoded(const Image& linear) {
     return out;
 }
 
-bool isYuv(const std::string& name) {
-    return fs::path(name).extension() == ".yuv";
-}
-
 // The depth map as integer codes at `bits` in [0, 1] values of a 16-bit PNG; 0 = invalid.
 Image depthCodes(const Image& depth, const CameraEntry& entry, int bits) {
     Image codes(depth.width, depth.height, 1);
@@ -62,19 +58,15 @@ CameraEntry convertCamera(const fs::path& dir, const CameraEntry& source, FrameR
     std::vector<YuvFrame> colour_frames, depth_frames;
     bool any_invalid = false;
     const bool sequence = range.count > 1;
-    const int depth_bits = source.bit_depth_depth;
     for (std::size_t k = 0; k < range.count; ++k) {
         const std::size_t frame = range.start + k;
-        const auto in_file = [&](const std::string& name) { return isYuv(name) ? frame : 0; };
-        const Image colour =
-            loadColor(colorFileOf(dir, source, frame), source, in_file(source.color_file));
+        const Image colour = loadColor(colorFileOf(dir, source, frame), source, frame);
         std::size_t invalid = 0;
-        const Image depth =
-            loadDepth(depthFileOf(dir, source, frame), source, invalid, in_file(source.depth_file));
+        const Image depth = loadDepth(depthFileOf(dir, source, frame), source, invalid, frame);
         any_invalid = any_invalid || invalid > 0;
         if (target == Target::Yuv) {
             colour_frames.push_back(rgbToYuv(encoded(colour), color_bits, source.yuv));
-            depth_frames.push_back(depthToYuv(depth, depth_bits, source.depth_chroma,
+            depth_frames.push_back(depthToYuv(depth, source.bit_depth_depth, source.depth_chroma,
                                               cam.depth_near, cam.depth_far,
                                               source.depth_quantization));
             continue;
@@ -84,7 +76,7 @@ CameraEntry convertCamera(const fs::path& dir, const CameraEntry& source, FrameR
             writeImageFile(out / (cam.name + "_color" + suffix + ".png"), encoded(colour),
                            SampleType::Uint16);
             writeImageFile(out / (cam.name + "_depth" + suffix + ".png"),
-                           depthCodes(depth, source, depth_bits), SampleType::Uint16);
+                           depthCodes(depth, source, source.bit_depth_depth), SampleType::Uint16);
         } else {
             writeImageFile(out / (cam.name + "_color" + suffix + ".exr"), colour,
                            SampleType::Float);
@@ -97,8 +89,9 @@ CameraEntry convertCamera(const fs::path& dir, const CameraEntry& source, FrameR
             entry.color_file = yuvFileName(
                 cam.name + "_texture", {cam.width, cam.height, color_bits, ChromaFormat::Yuv420});
             entry.bit_depth_color = color_bits;
-            entry.depth_file = yuvFileName(
-                cam.name + "_depth", {cam.width, cam.height, depth_bits, source.depth_chroma});
+            entry.depth_file =
+                yuvFileName(cam.name + "_depth",
+                            {cam.width, cam.height, source.bit_depth_depth, source.depth_chroma});
             writeYuvFile(out / entry.color_file, colour_frames);
             writeYuvFile(out / entry.depth_file, depth_frames);
             break;
@@ -113,7 +106,6 @@ CameraEntry convertCamera(const fs::path& dir, const CameraEntry& source, FrameR
             entry.depth_file = cam.name + "_depth" + pattern + ".exr";
             break;
     }
-    entry.bit_depth_depth = depth_bits;
     entry.has_invalid_depth = source.has_invalid_depth || any_invalid;
     // Depth is loaded as planar z for perspective cameras, distance for equirectangular ones.
     entry.depth_is_distance = cam.projection == Projection::Equirectangular;
@@ -150,7 +142,7 @@ int runConvert(const ConvertArgs& args) {
             {e.color_file, {c.width, c.height, e.bit_depth_color, e.color_chroma}},
             {e.depth_file, {c.width, c.height, e.bit_depth_depth, e.depth_chroma}}};
         for (const auto& [name, format] : files) {
-            if (!isYuv(name)) continue;
+            if (!isYuvFile(name)) continue;
             const std::size_t held = yuvFrameCount(dir / name, format);
             if (held < range.start + range.count) {
                 throw Error(

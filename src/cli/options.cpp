@@ -103,7 +103,7 @@ std::size_t framesOfLightField(const std::filesystem::path& dir_or_file) {
     const std::filesystem::path camera_file = cameraFileOf(dir_or_file);
     const CameraList list = readCameraList(camera_file);
     const CameraEntry& first = list.cameras.front();
-    if (std::filesystem::path(first.color_file).extension() != ".yuv") {
+    if (!isYuvFile(first.color_file)) {
         return std::size_t(list.frames);
     }
     const YuvFormat format{first.camera.width, first.camera.height, first.bit_depth_color,

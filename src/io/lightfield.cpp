@@ -3,7 +3,6 @@
 #include <tbb/parallel_for.h>
 
 #include <algorithm>
-#include <cctype>
 #include <cmath>
 #include <exception>
 #include <limits>
@@ -97,13 +96,6 @@ fs::path firstExisting(const fs::path& dir, const std::vector<std::string>& cand
         if (fs::exists(dir / name)) return dir / name;
     }
     return dir / candidates.front();
-}
-
-bool isYuvFile(const fs::path& file) {
-    std::string extension = file.extension().string();
-    std::transform(extension.begin(), extension.end(), extension.begin(),
-                   [](unsigned char c) { return char(std::tolower(c)); });
-    return extension == ".yuv";
 }
 
 }  // namespace
@@ -286,14 +278,10 @@ LightField loadLightField(const fs::path& dir_or_file, const std::vector<std::st
             throwIfInterrupted();
             View& v = lf.views[i];
             v.entry = list.cameras[i];
-            // A video file holds every frame; an image sequence has a file per frame.
-            const auto in_file = [&](const std::string& name) -> std::size_t {
-                return isYuvFile(name) ? frame : 0;
-            };
-            v.color = loadColor(colorFileOf(lf.dir, v.entry, frame), v.entry,
-                                in_file(v.entry.color_file));
-            v.depth = loadDepth(depthFileOf(lf.dir, v.entry, frame), v.entry, v.invalid_depth,
-                                in_file(v.entry.depth_file));
+            // An image sequence names a file per frame; a video file holds them all.
+            v.color = loadColor(colorFileOf(lf.dir, v.entry, frame), v.entry, frame);
+            v.depth =
+                loadDepth(depthFileOf(lf.dir, v.entry, frame), v.entry, v.invalid_depth, frame);
         } catch (...) {
             errors[i] = std::current_exception();
         }

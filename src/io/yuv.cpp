@@ -3,6 +3,7 @@
 #include <unistd.h>
 
 #include <algorithm>
+#include <cctype>
 #include <cmath>
 #include <fstream>
 
@@ -51,6 +52,13 @@ std::uint16_t codeOf(double value, double max_code) {
 }
 
 }  // namespace
+
+bool isYuvFile(const fs::path& file) {
+    std::string extension = file.extension().string();
+    std::transform(extension.begin(), extension.end(), extension.begin(),
+                   [](unsigned char c) { return char(std::tolower(c)); });
+    return extension == ".yuv";
+}
 
 std::string yuvFileName(const std::string& base, const YuvFormat& f) {
     return base + "_" + std::to_string(f.width) + "x" + std::to_string(f.height) + "_yuv" +

@@ -21,6 +21,7 @@ add_library(odibr_fuzz_readers STATIC
   ${CMAKE_SOURCE_DIR}/src/io/depth_codec.cpp
   ${CMAKE_SOURCE_DIR}/src/io/image_io.cpp
   ${CMAKE_SOURCE_DIR}/src/io/lightfield.cpp
+  ${CMAKE_SOURCE_DIR}/src/io/yuv.cpp
   ${CMAKE_SOURCE_DIR}/src/play/pose_trace.cpp)
 target_include_directories(odibr_fuzz_readers PUBLIC ${CMAKE_SOURCE_DIR}/include
                                               PRIVATE ${CMAKE_SOURCE_DIR}/src)
@@ -45,5 +46,6 @@ odibr_fuzz_target(fuzz_depth_png depth_file_fuzz.cpp)
 target_compile_definitions(fuzz_depth_png PRIVATE ODIBR_FUZZ_EXTENSION=".png")
 odibr_fuzz_target(fuzz_depth_exr depth_file_fuzz.cpp)
 target_compile_definitions(fuzz_depth_exr PRIVATE ODIBR_FUZZ_EXTENSION=".exr")
+odibr_fuzz_target(fuzz_yuv yuv_fuzz.cpp)
 add_custom_target(odibr_fuzz_targets
-  DEPENDS fuzz_camera_json fuzz_pose_trace fuzz_depth_png fuzz_depth_exr)
+  DEPENDS fuzz_camera_json fuzz_pose_trace fuzz_depth_png fuzz_depth_exr fuzz_yuv)

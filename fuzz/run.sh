@@ -10,7 +10,7 @@ build=${1:?usage: fuzz/run.sh BUILD_DIR [SECONDS] [TARGET...]}
 seconds=${2:-60}
 shift $(($# > 1 ? 2 : 1))
 targets=("$@")
-[ ${#targets[@]} -gt 0 ] || targets=(camera_json pose_trace depth_png depth_exr)
+[ ${#targets[@]} -gt 0 ] || targets=(camera_json pose_trace depth_png depth_exr yuv)
 
 # Leaks in third-party libraries only; see the file.
 export LSAN_OPTIONS="suppressions=$PWD/tests/sanitizers/lsan.supp:print_suppressions=0"

@@ -1,0 +1,87 @@
+// Fuzzes the raw YUV reader: the input's first bytes pick the declared format (size, bit depth,
+// chroma), the rest is the file. A file either reads, frame by frame, or is refused with
+// odibr::Error; every frame read converts to colour, and to depth that is 0 (invalid) or valid.
+
+#include <unistd.h>
+
+#include <algorithm>
+#include <cstdint>
+#include <cstdio>
+#include <cstdlib>
+#include <filesystem>
+#include <string>
+
+#include "odibr/error.h"
+#include "odibr/lightfield.h"
+#include "odibr/yuv.h"
+
+namespace fs = std::filesystem;
+
+namespace {
+
+constexpr std::size_t kFormatBytes = 3;
+// Reading more frames of one input proves nothing the first few do not.
+constexpr std::size_t kMaxFramesRead = 4;
+
+const fs::path& scratchFile() {
+    static const fs::path file = [] {
+        const fs::path f =
+            fs::temp_directory_path() / ("odibr-fuzz-" + std::to_string(::getpid()) + ".yuv");
+        std::atexit([] { std::remove(scratchFile().c_str()); });
+        return f;
+    }();
+    return file;
+}
+
+bool writeScratch(const std::uint8_t* data, std::size_t size) {
+    std::FILE* out = std::fopen(scratchFile().c_str(), "wb");
+    if (!out) return false;
+    const bool written = size == 0 || std::fwrite(data, 1, size, out) == size;
+    return std::fclose(out) == 0 && written;
+}
+
+// Small sizes (1 to 32 pixels, odd ones included) keep the fuzzer fast and test the rounding
+// of the chroma planes.
+odibr::YuvFormat formatOf(const std::uint8_t* bytes) {
+    odibr::YuvFormat format;
+    format.width = 1 + bytes[0] % 32;
+    format.height = 1 + bytes[1] % 32;
+    format.bits = 1 + bytes[2] % 16;
+    format.chroma = bytes[2] & 16 ? odibr::ChromaFormat::Yuv400 : odibr::ChromaFormat::Yuv420;
+    return format;
+}
+
+}  // namespace
+
+extern "C" int LLVMFuzzerTestOneInput(const std::uint8_t* data, std::size_t size) {
+    if (size < kFormatBytes) return 0;
+    const odibr::YuvFormat format = formatOf(data);
+    if (!writeScratch(data + kFormatBytes, size - kFormatBytes)) std::abort();
+    const fs::path& file = scratchFile();
+    std::size_t frames = 0;
+    try {
+        frames = odibr::yuvFrameCount(file, format);
+    } catch (const odibr::Error&) {
+        return 0;
+    }
+    if (frames * format.frameBytes() != size - kFormatBytes) std::abort();
+    for (std::size_t k = 0; k < std::min(frames, kMaxFramesRead); ++k) {
+        odibr::YuvFrame frame;
+        try {
+            frame = odibr::readYuvFrame(file, format, k);
+        } catch (const odibr::Error&) {
+            continue;  // a code above the bit depth
+        }
+        const std::size_t pixels = std::size_t(format.width) * format.height;
+        if (frame.y.size() != pixels) std::abort();
+        if (format.chroma == odibr::ChromaFormat::Yuv420) {
+            const odibr::Image rgb = odibr::yuvToRgb(frame, {});
+            if (rgb.pixelCount() != pixels) std::abort();
+        }
+        const odibr::Image depth = odibr::depthFromYuv(frame, 0.1, 1000, true);
+        for (const float z : depth.pixels) {
+            if (z != 0 && !odibr::isValidDepth(z)) std::abort();
+        }
+    }
+    return 0;
+}

@@ -26,6 +26,7 @@
 #include "odibr/camera_json.h"
 #include "odibr/lattice.h"
 #include "odibr/render.h"
+#include "odibr/shard.h"
 
 namespace odibr {
 
@@ -57,21 +58,6 @@ void parseExtensionResolution(const std::string& text, ExtensionCameraSettings& 
                                                   const ExtensionCameraSettings& settings);
 // "28.3 GB"
 [[nodiscard]] std::string storageText(std::uint64_t bytes);
-
-// Which part of the job a process renders: shard `index` (1-based) of `count` contiguous
-// chunks of the camera list.
-struct Shard {
-    int index = 1, count = 1;
-    [[nodiscard]] bool whole() const { return count == 1; }
-};
-// "I/N", or "auto": SLURM_ARRAY_TASK_ID (counted from SLURM_ARRAY_TASK_MIN, default 0) of
-// SLURM_ARRAY_TASK_COUNT; "" is the whole job.
-[[nodiscard]] Shard parseShard(const std::string& text, const std::string& field = "--shard");
-// Cameras [first, last) of a shard.
-struct ShardRange {
-    std::size_t first = 0, last = 0;
-};
-[[nodiscard]] ShardRange shardRange(const Shard& shard, std::size_t cameras);
 
 // What a job will do, once planned and checked against DIR.
 struct ExtendPlan {

@@ -1,8 +1,8 @@
 // Running an extension job in one process (the whole job or one shard of it), and merging.
 
 #include <chrono>
-#include <cstdlib>
 
+#include "cluster/mpi_share.h"
 #include "extension_run.h"
 #include "manifest.h"
 #include "odibr/error.h"
@@ -48,13 +48,6 @@ ExtendSummary runHere(const ExtendOptions& options, std::shared_ptr<const LightF
 }
 
 }  // namespace
-
-int launchedRanks() {
-    for (const char* name : {"OMPI_COMM_WORLD_SIZE", "PMI_SIZE", "PMIX_SIZE"}) {
-        if (const char* value = std::getenv(name)) return std::max(1, std::atoi(value));
-    }
-    return 1;
-}
 
 ExtendSummary runExtension(const ExtendOptions& options) {
     if (fs::exists(options.out) && !fs::is_directory(options.out)) {

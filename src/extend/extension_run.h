@@ -36,9 +36,6 @@ void renderAndWrite(const Renderer& renderer, const ExtendJob& job, std::size_t 
 // Writes DIR/cameras.json when every view of the job is finished; returns whether it did.
 bool writeIfComplete(const std::filesystem::path& dir, const ExtendJob& job);
 
-// The processes mpirun started, or 1 when not started by it.
-[[nodiscard]] int launchedRanks();
-
 // Runs the job across the MPI ranks mpirun started (builds with MPI only): every rank loads the
 // inputs and plans the job itself, rank 0 hands out views and records them.
 ExtendSummary runWithMpi(const ExtendOptions& options);

@@ -1,12 +1,6 @@
 #include "job.h"
 
-#include <algorithm>
-#include <cinttypes>
-#include <cstdio>
-#include <fstream>
-#include <iterator>
-
-#include "odibr/atomic_file.h"
+#include "cluster/job_file.h"
 #include "odibr/error.h"
 
 namespace odibr {
@@ -16,53 +10,10 @@ using nlohmann::json;
 
 namespace {
 
-constexpr const char* kJobFormat = "odibr extend job 1";
-
-std::string fnv1a(const std::string& text) {
-    std::uint64_t hash = 14695981039346656037ull;
-    for (const char c : text) {
-        hash ^= std::uint8_t(c);
-        hash *= 1099511628211ull;
-    }
-    char out[17];
-    std::snprintf(out, sizeof out, "%016" PRIx64, hash);
-    return out;
-}
+const JobKind kExtendJob = {"odibr extend job 1", "extend", "extension job"};
 
 json vec(const Vec3d& v) {
     return {v.x(), v.y(), v.z()};
-}
-
-// The first key (dotted path) where two definitions differ.
-std::string firstDifference(const json& a, const json& b, const std::string& path) {
-    if (a.is_object() && b.is_object()) {
-        // Settings before the camera list they produce, which differs whenever they do.
-        std::vector<std::string> keys;
-        for (const auto& item : a.items()) keys.push_back(item.key());
-        std::stable_partition(keys.begin(), keys.end(),
-                              [](const std::string& k) { return k != "cameras"; });
-        for (const std::string& key : keys) {
-            const json& value = a.at(key);
-            const std::string where = path.empty() ? key : path + "." + key;
-            if (!b.contains(key)) return where;
-            if (value != b.at(key)) return firstDifference(value, b.at(key), where);
-        }
-        for (const auto& [key, value] : b.items()) {
-            if (!a.contains(key)) return path.empty() ? key : path + "." + key;
-        }
-    }
-    return path;
-}
-
-std::string shortDump(const json& value) {
-    const std::string text = value.dump();
-    return text.size() > 60 ? text.substr(0, 57) + "..." : text;
-}
-
-std::string readWhole(const fs::path& file) {
-    std::ifstream in(file, std::ios::binary);
-    if (!in) throw Error(file.string(), "", "", "cannot read file");
-    return std::string(std::istreambuf_iterator<char>(in), {});
 }
 
 }  // namespace
@@ -103,7 +54,7 @@ ExtendJob planJob(const ExtendOptions& options, const LightField& inputs) {
     planned.cameras = job.cameras;
 
     json& d = job.definition;
-    d["format"] = kJobFormat;
+    d["format"] = kExtendJob.format;
     d["input"] = {{"content_name", inputs.content_name},
                   {"cameras", inputs.views.size()},
                   {"fingerprint", fnv1a(cameraListText(input_list))}};
@@ -128,45 +79,15 @@ ExtendJob planJob(const ExtendOptions& options, const LightField& inputs) {
 }
 
 void claimJobFile(const fs::path& dir, const ExtendJob& job) {
-    const fs::path file = dir / kJobFile;
-    if (!fs::exists(file)) {
-        writeTextAtomically(file, job.definition.dump(1) + "\n");
-        return;
-    }
-    json stored;
-    try {
-        stored = json::parse(readWhole(file));
-    } catch (const json::exception&) {
-        throw Error(file.string(), "", "", "not a job file of odibr extend (malformed JSON)");
-    }
-    if (stored == job.definition) return;
-    const std::string key = firstDifference(job.definition, stored, "");
-    json::json_pointer pointer;
-    std::string where = key;
-    for (std::size_t dot; (dot = where.find('.')) != std::string::npos;
-         where = where.substr(dot + 1)) {
-        pointer /= where.substr(0, dot);
-    }
-    pointer /= where;
-    const std::string value = stored.contains(pointer) ? shortDump(stored.at(pointer)) : "";
-    throw Error(file.string(), key, value,
-                "the folder holds a different extension job; use another --out, or the job's "
-                "own settings");
+    claimJobFile(dir / kJobFile, job.definition, kExtendJob);
 }
 
 ExtendJob readJobFile(const fs::path& dir) {
     const fs::path file = dir / kJobFile;
-    if (!fs::exists(file)) throw Error(file.string(), "", "", "no extension job in this folder");
     ExtendJob job;
-    try {
-        job.definition = json::parse(readWhole(file));
-    } catch (const json::exception&) {
-        throw Error(file.string(), "", "", "not a job file of odibr extend (malformed JSON)");
-    }
+    job.definition = readJobFile(file, kExtendJob);
     const json& d = job.definition;
-    if (!d.is_object() || d.value("format", "") != kJobFormat || !d.contains("cameras")) {
-        throw Error(file.string(), "format", "", "not a job file of odibr extend");
-    }
+    if (!d.contains("cameras")) throw Error(file.string(), "cameras", "", "missing");
     const CameraList list = parseCameraList(d.at("cameras").dump(), file.string());
     job.cameras = list.cameras;
     job.content_name = list.content_name;

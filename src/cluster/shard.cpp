@@ -1,11 +1,10 @@
-// Shards of an extension job: contiguous chunks of the camera list, so that each task needs
-// the inputs of one region of the volume and loads them once.
+#include "odibr/shard.h"
 
 #include <charconv>
+#include <cstdint>
 #include <cstdlib>
 
 #include "odibr/error.h"
-#include "odibr/extend.h"
 
 namespace odibr {
 
@@ -55,9 +54,9 @@ Shard parseShard(const std::string& text, const std::string& field) {
     return shard;
 }
 
-ShardRange shardRange(const Shard& shard, std::size_t cameras) {
+ShardRange shardRange(const Shard& shard, std::size_t items) {
     const auto boundary = [&](int i) {
-        return std::size_t(cameras * std::uint64_t(i) / shard.count);
+        return std::size_t(items * std::uint64_t(i) / shard.count);
     };
     return {boundary(shard.index - 1), boundary(shard.index)};
 }

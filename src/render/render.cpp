@@ -14,9 +14,9 @@
 #include "odibr/error.h"
 #include "odibr/image_io.h"
 #include "odibr/interrupt.h"
-#include "odibr/yuv.h"
 #include "ray/ray_renderer.h"
 #include "render/layered_renderer.h"
+#include "render/view_output.h"
 #include "warp/forward_warper.h"
 
 namespace odibr {
@@ -248,35 +248,6 @@ RenderReport renderViews(std::shared_ptr<const LightField> light_field,
     return report;
 }
 
-namespace {
-
-// The name of a view's YUV colour (or depth) file, in MPEG's convention.
-std::string yuvOutputName(const Camera& view, const CameraEntry& like, bool colour) {
-    return yuvFileName(
-        view.name + (colour ? "_texture" : "_depth"),
-        {view.width, view.height, colour ? like.bit_depth_color : like.bit_depth_depth,
-         ChromaFormat::Yuv420});
-}
-
-// A rendered frame appended to the view's YUV files (opened on the first frame).
-void appendYuv(const fs::path& out, const Camera& view, const Film& film, const CameraEntry& like,
-               std::unique_ptr<YuvWriter>& colour, std::unique_ptr<YuvWriter>& depth) {
-    if (!colour) {
-        colour = std::make_unique<YuvWriter>(out / yuvOutputName(view, like, true));
-        depth = std::make_unique<YuvWriter>(out / yuvOutputName(view, like, false));
-    }
-    Image encoded = film.rgb;
-    for (float& v : encoded.pixels) v = linearToSrgb(v);
-    colour->append(rgbToYuv(encoded, like.bit_depth_color, like.yuv));
-    // Inverse depth over the view's Depth_range, else the inputs'.
-    const bool declared = view.depth_near > 0 && view.depth_far > view.depth_near;
-    const Camera& range = declared ? view : like.camera;
-    depth->append(depthToYuv(film.depth, like.bit_depth_depth, ChromaFormat::Yuv420,
-                             range.depth_near, range.depth_far));
-}
-
-}  // namespace
-
 RenderReport renderToFolder(const FolderRender& request, const RenderOptions& options) {
     validate(options);
     // Everything that can fail on bad input happens before the output folder is touched.
@@ -290,12 +261,7 @@ RenderReport renderToFolder(const FolderRender& request, const RenderOptions& op
         throw Error("", "poses", std::to_string(request.poses.size()) + " poses",
                     "expected one per rendered frame (" + std::to_string(frames) + ")");
     }
-    CameraList written;
-    written.frames = int(frames);
-    // Per view, its colour and depth files when the output is YUV.
-    std::vector<std::unique_ptr<YuvWriter>> colour_files(request.views.size()),
-        depth_files(request.views.size());
-    CameraEntry yuv_like;  // the first input's YUV conventions
+    std::unique_ptr<ViewOutput> output;  // made once the first frame's inputs are known
     RenderReport first;
     nlohmann::json frame_reports = nlohmann::json::array();
     for (std::size_t k = 0; k < frames; ++k) {
@@ -308,42 +274,19 @@ RenderReport renderToFolder(const FolderRender& request, const RenderOptions& op
         if (!request.poses.empty()) {
             for (Camera& view : views) view = cameraMovedBy(view, request.poses[k]);
         }
-        written.content_name = "odibr render of " + light_field->content_name;
+        if (!output) {
+            output = std::make_unique<ViewOutput>(request.out, request.views,
+                                                  outputLayoutOf(request, *light_field));
+        }
         const std::vector<Camera> inputs = light_field->cameras();
-        // Frame k of a view is <Name>_f<k>; cameras.json names the sequence.
-        const std::string suffix = video ? "_f" + frameFileName("%04d", k) : "";
-        if (k == 0 && !light_field->views.empty()) yuv_like = light_field->views.front().entry;
         const auto write = [&](std::size_t index, const Camera& view, const Film& film,
                                const ViewReport& view_report) {
-            if (request.yuv_output) {
-                appendYuv(request.out, view, film, yuv_like, colour_files[index],
-                          depth_files[index]);
-            } else {
-                writeFilm(request.out, view.name + suffix, film);
-            }
+            output->write(k, index, view, film);
             if (request.disk_pattern) {
                 BlendSettings blend = options.blend;
                 blend.window.radius = report.radius.radius;
-                writeImageFile(request.out / (view.name + suffix + "_disks.png"),
+                writeImageFile(request.out / (output->filmName(k, view.name) + "_disks.png"),
                                diskPattern(view, inputs, blend.window), SampleType::Uint8);
-            }
-            if (k == 0) {
-                CameraEntry entry = request.views[index];
-                if (request.yuv_output) {
-                    entry.color_file = yuvOutputName(view, yuv_like, true);
-                    entry.depth_file = yuvOutputName(view, yuv_like, false);
-                    entry.bit_depth_color = yuv_like.bit_depth_color;
-                    entry.bit_depth_depth = yuv_like.bit_depth_depth;
-                    entry.depth_chroma = ChromaFormat::Yuv420;
-                    entry.yuv = yuv_like.yuv;
-                    entry.has_invalid_depth = true;
-                } else {
-                    const FilmFiles files = filmFilesOf(view.name + (video ? "_f%04d" : ""));
-                    entry.color_file = files.color;
-                    entry.depth_file = files.depth;
-                    entry.bit_depth_color = 8;
-                }
-                written.cameras.push_back(entry);
             }
             if (request.on_view) request.on_view(view_report);
         };
@@ -359,12 +302,7 @@ RenderReport renderToFolder(const FolderRender& request, const RenderOptions& op
         if (k == 0) first = report;
         if (video && request.on_frame) request.on_frame(k, seconds);
     }
-    for (auto* files : {&colour_files, &depth_files}) {
-        for (auto& file : *files) {
-            if (file) file->commit();
-        }
-    }
-    writeCameraList(request.out / "cameras.json", written);
+    output->commit();
     nlohmann::json json = reportObject(first);
     if (request.disk_pattern) json["debug"] = {"disk-pattern"};
     if (video) json["frames"] = frame_reports;

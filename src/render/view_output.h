@@ -1,0 +1,61 @@
+#pragma once
+// The output folder of a render: each view's film, frame by frame, written as it comes (film
+// files <Name>.png … or <Name>_f0000.png … for video, or appended to the view's raw YUV files),
+// then cameras.json naming them. One writer for a render in one process and for the merge of
+// a render done in parts, so that both write the same bytes.
+
+#include <cstddef>
+#include <filesystem>
+#include <memory>
+#include <string>
+#include <vector>
+
+#include "odibr/camera_json.h"
+#include "odibr/film.h"
+#include "odibr/render.h"
+#include "odibr/yuv.h"
+
+namespace odibr {
+
+struct OutputLayout {
+    std::size_t frames = 0;  // video frames per view; 0: a still render
+    bool yuv = false;        // raw YUV files (4:2:0 colour and depth, frames appended)
+    // The input whose YUV conventions (bit depths, colour conversion, depth range) the YUV
+    // output takes.
+    CameraEntry yuv_like;
+    std::string content_name;  // of the rendered light field
+};
+
+class ViewOutput {
+  public:
+    ViewOutput(std::filesystem::path out, std::vector<CameraEntry> views, OutputLayout layout);
+    ~ViewOutput();
+    ViewOutput(const ViewOutput&) = delete;
+    ViewOutput& operator=(const ViewOutput&) = delete;
+
+    // Frame `frame` (from 0) of view `index`, rendered through `view` (the view as moved for
+    // that frame); a YUV view's frames must come in order.
+    void write(std::size_t frame, std::size_t index, const Camera& view, const Film& film);
+    // Completes the YUV files and writes cameras.json.
+    void commit();
+
+    // The file name a view's frame is written under, without extension ("" for YUV output).
+    [[nodiscard]] std::string filmName(std::size_t frame, const std::string& view) const;
+
+  private:
+    std::filesystem::path m_out;
+    std::vector<CameraEntry> m_views;
+    OutputLayout m_layout;
+    std::vector<std::unique_ptr<YuvWriter>> m_colour, m_depth;
+};
+
+// The layout `odibr render` writes for a request: its frames and format, YUV like the first
+// input.
+[[nodiscard]] OutputLayout outputLayoutOf(const FolderRender& request,
+                                          const LightField& light_field);
+
+// The cameras.json of such a folder: the views with their output files and formats.
+[[nodiscard]] CameraList outputCameraList(const std::vector<CameraEntry>& views,
+                                          const OutputLayout& layout);
+
+}  // namespace odibr

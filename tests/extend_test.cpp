@@ -2,21 +2,14 @@
 // bytes; shards and MPI ranks together equal one process; bad input changes nothing.
 
 #include <gtest/gtest.h>
-#include <signal.h>
-#include <spawn.h>
-#include <sys/wait.h>
-
-#include <fcntl.h>
 
 #include <algorithm>
-#include <chrono>
 #include <cstdlib>
 #include <filesystem>
 #include <map>
 #include <nlohmann/json.hpp>
 #include <set>
 #include <sstream>
-#include <thread>
 
 #include "odibr/coverage.h"
 #include "odibr/error.h"
@@ -25,8 +18,6 @@
 #include "odibr/lightfield.h"
 #include "odibr/rig.h"
 #include "test_support.h"
-
-extern char** environ;
 
 namespace odibr {
 namespace {
@@ -42,28 +33,11 @@ std::string extendArgs(const fs::path& out, const std::string& extra = "") {
     return "extend " + kInput + " " + kJob + " --out " + out.string() + " " + extra;
 }
 
-// Every file of a folder and its bytes.
+// Every file of a folder and its bytes, the progress files left out when asked.
 std::map<std::string, std::string> filesOf(const fs::path& dir, bool with_progress = true) {
-    std::map<std::string, std::string> files;
-    for (const auto& item : fs::directory_iterator(dir)) {
-        const std::string name = item.path().filename().string();
-        if (!with_progress && name.rfind("extend-done", 0) == 0) continue;
-        files[name] = test::readText(item.path());
-    }
-    return files;
-}
-
-void expectSameFiles(const std::map<std::string, std::string>& a,
-                     const std::map<std::string, std::string>& b) {
-    for (const auto& [name, bytes] : a) {
-        const auto it = b.find(name);
-        if (it == b.end()) {
-            ADD_FAILURE() << name << " is missing";
-        } else {
-            EXPECT_TRUE(it->second == bytes) << name << " differs";
-        }
-    }
-    for (const auto& [name, bytes] : b) EXPECT_TRUE(a.count(name)) << name << " is extra";
+    return test::filesIn(dir, [&](const std::string& name) {
+        return !with_progress && name.rfind("extend-done", 0) == 0;
+    });
 }
 
 std::size_t doneCount(const fs::path& manifest) {
@@ -108,35 +82,13 @@ TEST_F(Extend, WritesALightFieldOdibrReadsBack) {
 
 TEST_F(Extend, KilledRunResumesToTheSameFiles) {
     const test::ScratchDir dir("extend-killed");
-    const std::string binary = ODIBR_BINARY;
-    std::vector<std::string> words = {binary, "extend", kInput};
-    for (const std::string& w :
-         {std::string("--volume"), std::string("box:0.2,0.2,0.2"), std::string("--max-dist"),
-          std::string("0.05"), std::string("--res"), std::string("64x32"), std::string("--radius"),
-          std::string("0.2"), std::string("--quiet"), std::string("--out"), dir.path().string()}) {
-        words.push_back(w);
-    }
-    std::vector<char*> argv;
-    for (std::string& w : words) argv.push_back(w.data());
-    argv.push_back(nullptr);
-    posix_spawn_file_actions_t actions;
-    posix_spawn_file_actions_init(&actions);
-    posix_spawn_file_actions_addopen(&actions, 1, "/dev/null", O_WRONLY, 0);
-    posix_spawn_file_actions_addopen(&actions, 2, "/dev/null", O_WRONLY, 0);
-    pid_t child = 0;
-    ASSERT_EQ(posix_spawn(&child, binary.c_str(), &actions, nullptr, argv.data(), environ), 0);
-    posix_spawn_file_actions_destroy(&actions);
-
     // Kill it hard once a few views are recorded.
     const fs::path manifest = dir / "extend-done.json";
-    const auto deadline = std::chrono::steady_clock::now() + std::chrono::seconds(60);
-    while (doneCount(manifest) < 5 && std::chrono::steady_clock::now() < deadline) {
-        std::this_thread::sleep_for(std::chrono::milliseconds(2));
-    }
-    kill(child, SIGKILL);
-    int status = 0;
-    waitpid(child, &status, 0);
-    ASSERT_TRUE(WIFSIGNALED(status)) << "the run ended before it could be killed";
+    const bool killed = test::killOdibrWhen(
+        {"extend", kInput, "--volume", "box:0.2,0.2,0.2", "--max-dist", "0.05", "--res", "64x32",
+         "--radius", "0.2", "--quiet", "--out", dir.path().string()},
+        [&] { return doneCount(manifest) >= 5; });
+    ASSERT_TRUE(killed) << "the run ended before it could be killed";
     const std::size_t done = doneCount(manifest);
     EXPECT_GE(done, 5u);
     EXPECT_LT(done, 54u);
@@ -144,7 +96,7 @@ TEST_F(Extend, KilledRunResumesToTheSameFiles) {
 
     const auto rerun = test::runOdibr(extendArgs(dir.path()));
     ASSERT_EQ(rerun.exit_code, 0) << rerun.err;
-    expectSameFiles(filesOf(reference()), filesOf(dir.path()));
+    test::expectSameFiles(filesOf(reference()), filesOf(dir.path()));
 }
 
 TEST_F(Extend, RerunSkipsFinishedViews) {
@@ -156,7 +108,7 @@ TEST_F(Extend, RerunSkipsFinishedViews) {
     const auto r = test::runOdibr(extendArgs(dir.path()));
     ASSERT_EQ(r.exit_code, 0) << r.err;
     EXPECT_NE(r.out.find("53 already done, 1 rendered"), std::string::npos) << r.out;
-    expectSameFiles(filesOf(reference()), filesOf(dir.path()));
+    test::expectSameFiles(filesOf(reference()), filesOf(dir.path()));
 }
 
 TEST_F(Extend, ShardsTogetherEqualTheWholeJob) {
@@ -184,7 +136,7 @@ TEST_F(Extend, ShardsTogetherEqualTheWholeJob) {
     const auto merge = test::runOdibr("extend --merge --out " + dir.path().string());
     EXPECT_EQ(merge.exit_code, 0) << merge.err;
     EXPECT_TRUE(fs::exists(dir / "extend-done-shard-3-of-3.json"));
-    expectSameFiles(filesOf(reference(), false), filesOf(dir.path(), false));
+    test::expectSameFiles(filesOf(reference(), false), filesOf(dir.path(), false));
 }
 
 TEST_F(Extend, MpiRanksEqualOneProcess) {
@@ -198,7 +150,7 @@ TEST_F(Extend, MpiRanksEqualOneProcess) {
                                 (log / "out.txt").string() + " 2>&1";
     ASSERT_EQ(std::system(command.c_str()), 0) << test::readText(log / "out.txt");
     EXPECT_NE(test::readText(log / "out.txt").find("views per MPI rank"), std::string::npos);
-    expectSameFiles(filesOf(reference()), filesOf(dir.path()));
+    test::expectSameFiles(filesOf(reference()), filesOf(dir.path()));
 }
 
 TEST_F(Extend, RefusesAFolderOfAnotherJob) {
@@ -213,7 +165,7 @@ TEST_F(Extend, RefusesAFolderOfAnotherJob) {
     EXPECT_EQ(r.exit_code, 2);
     EXPECT_NE(r.err.find("covering.max_dist"), std::string::npos) << r.err;
     EXPECT_EQ(std::count(r.err.begin(), r.err.end(), '\n'), 1) << r.err;
-    expectSameFiles(before, filesOf(dir.path()));
+    test::expectSameFiles(before, filesOf(dir.path()));
 }
 
 TEST_F(Extend, PlayerRendersFromTheKNearestCameras) {

@@ -1,12 +1,20 @@
 #include "test_support.h"
 
+#include <fcntl.h>
+#include <signal.h>
+#include <spawn.h>
+#include <sys/wait.h>
 #include <unistd.h>
 
 #include <array>
 #include <atomic>
+#include <chrono>
 #include <cstdio>
 #include <fstream>
 #include <sstream>
+#include <thread>
+
+extern char** environ;
 
 namespace odibr::test {
 
@@ -37,6 +45,56 @@ CliResult runOdibr(const std::string& arguments) {
         std::string(ODIBR_BINARY) + " " + arguments + " >" + out.string() + " 2>" + err.string();
     const int status = std::system(command.c_str());
     return {WIFEXITED(status) ? WEXITSTATUS(status) : -1, readText(out), readText(err)};
+}
+
+bool killOdibrWhen(const std::vector<std::string>& arguments, const std::function<bool()>& ready,
+                   double seconds) {
+    std::vector<std::string> words = {ODIBR_BINARY};
+    words.insert(words.end(), arguments.begin(), arguments.end());
+    std::vector<char*> argv;
+    for (std::string& w : words) argv.push_back(w.data());
+    argv.push_back(nullptr);
+    posix_spawn_file_actions_t actions;
+    posix_spawn_file_actions_init(&actions);
+    posix_spawn_file_actions_addopen(&actions, 1, "/dev/null", O_WRONLY, 0);
+    posix_spawn_file_actions_addopen(&actions, 2, "/dev/null", O_WRONLY, 0);
+    pid_t child = 0;
+    const int spawned =
+        posix_spawn(&child, words[0].c_str(), &actions, nullptr, argv.data(), environ);
+    posix_spawn_file_actions_destroy(&actions);
+    if (spawned != 0) return false;
+    const auto deadline = std::chrono::steady_clock::now() + std::chrono::duration<double>(seconds);
+    while (!ready() && std::chrono::steady_clock::now() < deadline) {
+        std::this_thread::sleep_for(std::chrono::milliseconds(2));
+    }
+    kill(child, SIGKILL);
+    int status = 0;
+    waitpid(child, &status, 0);
+    return WIFSIGNALED(status);
+}
+
+std::map<std::string, std::string> filesIn(const fs::path& dir,
+                                           const std::function<bool(const std::string&)>& skip) {
+    std::map<std::string, std::string> files;
+    for (const auto& item : fs::directory_iterator(dir)) {
+        const std::string name = item.path().filename().string();
+        if (!item.is_regular_file() || (skip && skip(name))) continue;
+        files[name] = readText(item.path());
+    }
+    return files;
+}
+
+void expectSameFiles(const std::map<std::string, std::string>& a,
+                     const std::map<std::string, std::string>& b) {
+    for (const auto& [name, bytes] : a) {
+        const auto it = b.find(name);
+        if (it == b.end()) {
+            ADD_FAILURE() << name << " is missing";
+        } else {
+            EXPECT_TRUE(it->second == bytes) << name << " differs";
+        }
+    }
+    for (const auto& [name, bytes] : b) EXPECT_TRUE(a.count(name)) << name << " is extra";
 }
 
 void writeText(const fs::path& file, const std::string& text) {

@@ -4,6 +4,8 @@
 #include <gtest/gtest.h>
 
 #include <filesystem>
+#include <functional>
+#include <map>
 #include <string>
 #include <vector>
 
@@ -40,6 +42,12 @@ struct CliResult {
 // Runs the odibr binary with the given argument string (shell syntax).
 CliResult runOdibr(const std::string& arguments);
 
+// Starts the odibr binary with these arguments (no shell, output discarded) and kills it hard
+// (SIGKILL) as soon as `ready()` holds, or after `seconds`. Returns true when it was killed
+// while still running, false when it had ended by itself first.
+bool killOdibrWhen(const std::vector<std::string>& arguments, const std::function<bool()>& ready,
+                   double seconds = 60);
+
 // A light field rendered in memory by the exact synthetic tracer (linear float colour, exact
 // depth).
 LightField synthLightField(const SynthScene& scene, const std::vector<Camera>& cameras,
@@ -51,6 +59,13 @@ std::unique_ptr<Renderer> rendererFor(const std::string& method, const LightFiel
                                       const BlendSettings& blend,
                                       const std::vector<Camera>& views = {},
                                       int edge_samples_per_axis = 3);
+
+// Every file of a folder (not its subfolders) and its bytes, but those `skip` names.
+std::map<std::string, std::string> filesIn(
+    const std::filesystem::path& dir, const std::function<bool(const std::string&)>& skip = {});
+// Both folders' files (filesIn) are the same, byte for byte.
+void expectSameFiles(const std::map<std::string, std::string>& a,
+                     const std::map<std::string, std::string>& b);
 
 void writeText(const std::filesystem::path& file, const std::string& text);
 std::string readText(const std::filesystem::path& file);

@@ -37,6 +37,11 @@ struct LightField {
 // DIR may be a folder holding cameras.json or the path of the JSON file itself.
 [[nodiscard]] std::filesystem::path cameraFileOf(const std::filesystem::path& dir_or_file);
 
+// The cameras loadLightField loads: every camera of the light field's cameras.json, or those
+// named in `only`, in the file's order; no image is read.
+[[nodiscard]] CameraList readLightFieldCameras(const std::filesystem::path& dir_or_file,
+                                               const std::vector<std::string>& only = {});
+
 // Loads every camera of the light field, or only those named in `only` (unknown names are an
 // error), taking frame `frame` (from 0) of video (.yuv) files. Throws odibr::Error naming file,
 // field and value on any bad input.

@@ -23,4 +23,7 @@ struct ShardRange {
 };
 [[nodiscard]] ShardRange shardRange(const Shard& shard, std::size_t items);
 
+// The processes mpirun started (Open MPI, MPICH or PMIx), or 1 when not started by it.
+[[nodiscard]] int launchedRanks();
+
 }  // namespace odibr

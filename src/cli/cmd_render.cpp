@@ -10,6 +10,7 @@
 #include "odibr/error.h"
 #include "odibr/interrupt.h"
 #include "odibr/render.h"
+#include "odibr/render_job.h"
 #include "options.h"
 
 namespace odibr::cli {
@@ -30,6 +31,8 @@ struct RenderArgs {
     bool fix_edges = false;
     bool cubemap = false;
     std::string view_dependent = "auto", layers;
+    std::string shard, tiles;
+    bool merge = false;
 };
 
 // --debug NAME,...: the diagnostic images to write beside each view; true for disk-pattern.
@@ -54,7 +57,49 @@ std::vector<CameraEntry> selectViews(const std::string& file, CameraList list,
     return kept;
 }
 
+int runMerge(const RenderArgs& args) {
+    const std::size_t views = mergeRenderJob(args.out);
+    std::printf("%zu views -> %s/cameras.json\n", views, args.out.c_str());
+    return 0;
+}
+
+// The render in parts: sharded, tiled or across MPI ranks.
+int runParts(const RenderArgs& args, FolderRender request, const RenderOptions& options) {
+    RenderJob job;
+    job.folder = std::move(request);
+    job.tiles = parseTiling(args.tiles);
+    job.shard = parseShard(args.shard);
+    const auto started = std::chrono::steady_clock::now();
+    job.on_part = [&](const std::string& part, std::size_t done, std::size_t share) {
+        const double elapsed =
+            std::chrono::duration<double>(std::chrono::steady_clock::now() - started).count();
+        std::printf("part %zu/%zu %s: %.1f parts/min, ETA %.0f s\n", done, share, part.c_str(),
+                    60.0 * double(done) / elapsed, elapsed / double(done) * double(share - done));
+        std::fflush(stdout);
+    };
+    const RenderJobSummary s = runRenderJob(job, options);
+    if (!s.report) return 0;
+    std::printf(
+        "%zu parts in the job, %zu in this share: %zu already done, %zu rendered in %.1f s\n",
+        s.parts, s.assigned, s.skipped, s.rendered, s.seconds);
+    if (!s.per_rank.empty()) {
+        std::printf("parts per MPI rank:");
+        for (const std::size_t n : s.per_rank) std::printf(" %zu", n);
+        std::printf("\n");
+    }
+    std::printf(s.merged
+                    ? "complete -> %s/cameras.json\n"
+                    : "this share is done; when every share is: odibr render --merge --out %s\n",
+                args.out.c_str());
+    return 0;
+}
+
 int runRender(const RenderArgs& args) {
+    if (args.merge) return runMerge(args);
+    if (args.light_field.empty()) {
+        throw Error("", "LIGHTFIELD", "", "missing (only --merge goes without)");
+    }
+    if (args.views.empty()) throw Error("", "--views", "", "missing (only --merge goes without)");
     installInterruptHandlers();
     RenderOptions options;
     options.method = parseMethod(args.method);
@@ -116,6 +161,9 @@ int runRender(const RenderArgs& args) {
                     100.0 * v.hole_fraction);
         std::fflush(stdout);
     };
+    if (!args.shard.empty() || !args.tiles.empty() || launchedRanks() > 1) {
+        return runParts(args, std::move(request), options);
+    }
     (void)renderToFolder(request, options);
     return 0;
 }
@@ -125,8 +173,8 @@ int runRender(const RenderArgs& args) {
 Subcommand addRender(CLI::App& app) {
     auto* sub = app.add_subcommand("render", "Render virtual views of a light field");
     auto args = std::make_shared<RenderArgs>();
-    sub->add_option("LIGHTFIELD", args->light_field, "Input light field folder")->required();
-    sub->add_option("--views", args->views, "MPEG cameras.json of the virtual views")->required();
+    sub->add_option("LIGHTFIELD", args->light_field, "Input light field folder");
+    sub->add_option("--views", args->views, "MPEG cameras.json of the virtual views");
     sub->add_option("--out", args->out, "Output folder (written as a light field)")->required();
     sub->add_option("--method", args->method, "Renderer: ray (surfels) | warp (forward warping)")
         ->capture_default_str();
@@ -174,6 +222,13 @@ Subcommand addRender(CLI::App& app) {
     sub->add_option("--view-dependent", args->view_dependent,
                     "Parallax layer for mirrors, glass, water: auto (screened inputs) | on | off")
         ->capture_default_str();
+    sub->add_option("--shard", args->shard,
+                    "Render only part I/N of the job (views x frames x tiles), or auto (Slurm "
+                    "job array); merge with --merge when every shard is done");
+    sub->add_option("--tiles", args->tiles,
+                    "RxC: cut each view into tiles, each a part of the job of its own");
+    sub->add_flag("--merge", args->merge,
+                  "Assemble the parts of a job in --out into its views (after every shard)");
     sub->add_option("--layers", args->layers,
                     "Use the view-dependent analysis in this folder (odibr analyze --out)");
     return {sub, [args]() { return runRender(*args); }};

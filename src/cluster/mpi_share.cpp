@@ -1,14 +1,12 @@
 #include "mpi_share.h"
 
-#include <algorithm>
-#include <cstdlib>
-
 #ifdef ODIBR_HAVE_MPI
 
 #include <mpi.h>
 
 #include <chrono>
 #include <cstdio>
+#include <cstdlib>
 #include <mutex>
 #include <thread>
 
@@ -17,13 +15,6 @@
 #endif
 
 namespace odibr {
-
-int launchedRanks() {
-    for (const char* name : {"OMPI_COMM_WORLD_SIZE", "PMI_SIZE", "PMIX_SIZE"}) {
-        if (const char* value = std::getenv(name)) return std::max(1, std::atoi(value));
-    }
-    return 1;
-}
 
 #ifdef ODIBR_HAVE_MPI
 

@@ -8,10 +8,9 @@
 #include <functional>
 #include <vector>
 
-namespace odibr {
+#include "odibr/shard.h"
 
-// The processes mpirun started, or 1 when not started by it.
-[[nodiscard]] int launchedRanks();
+namespace odibr {
 
 #ifdef ODIBR_HAVE_MPI
 

@@ -1,5 +1,6 @@
 #include "odibr/shard.h"
 
+#include <algorithm>
 #include <charconv>
 #include <cstdint>
 #include <cstdlib>
@@ -59,6 +60,13 @@ ShardRange shardRange(const Shard& shard, std::size_t items) {
         return std::size_t(items * std::uint64_t(i) / shard.count);
     };
     return {boundary(shard.index - 1), boundary(shard.index)};
+}
+
+int launchedRanks() {
+    for (const char* name : {"OMPI_COMM_WORLD_SIZE", "PMI_SIZE", "PMIX_SIZE"}) {
+        if (const char* value = std::getenv(name)) return std::max(1, std::atoi(value));
+    }
+    return 1;
 }
 
 }  // namespace odibr

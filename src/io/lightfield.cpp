@@ -245,14 +245,10 @@ Image loadDepth(const fs::path& file, const CameraEntry& entry, std::size_t& inv
     return depth;
 }
 
-LightField loadLightField(const fs::path& dir_or_file, const std::vector<std::string>& only,
-                          std::size_t frame) {
+CameraList readLightFieldCameras(const fs::path& dir_or_file,
+                                 const std::vector<std::string>& only) {
     const fs::path camera_file = cameraFileOf(dir_or_file);
     CameraList list = readCameraList(camera_file);
-    LightField lf;
-    lf.dir = camera_file.parent_path();
-    lf.content_name = list.content_name;
-
     if (!only.empty()) {
         std::set<std::string> wanted(only.begin(), only.end());
         std::vector<CameraEntry> kept;
@@ -264,6 +260,16 @@ LightField loadLightField(const fs::path& dir_or_file, const std::vector<std::st
         }
         list.cameras = std::move(kept);
     }
+    return list;
+}
+
+LightField loadLightField(const fs::path& dir_or_file, const std::vector<std::string>& only,
+                          std::size_t frame) {
+    const fs::path camera_file = cameraFileOf(dir_or_file);
+    const CameraList list = readLightFieldCameras(camera_file, only);
+    LightField lf;
+    lf.dir = camera_file.parent_path();
+    lf.content_name = list.content_name;
 
     // Raw video files count their own frames (readYuvFrame checks); image sequences and stills
     // hold Frames_number.

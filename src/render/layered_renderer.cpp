@@ -16,12 +16,21 @@ LayeredRenderer::LayeredRenderer(std::unique_ptr<Renderer> geometric,
     : m_geometric(std::move(geometric)), m_parallax(std::move(parallax)) {}
 
 Film LayeredRenderer::render(const Camera& view) const {
-    Film film = m_geometric->render(view);
+    return blended(view, m_geometric->render(view), nullptr);
+}
+
+Film LayeredRenderer::renderPixels(const Camera& view,
+                                   const std::vector<std::uint8_t>& mask) const {
+    return blended(view, m_geometric->renderPixels(view, mask), &mask);
+}
+
+Film LayeredRenderer::blended(const Camera& view, Film film,
+                              const std::vector<std::uint8_t>* only) const {
     if (film.flag.empty()) return film;
     std::vector<std::uint8_t> mask(film.flag.pixelCount(), 0);
     bool any = false;
     for (std::size_t p = 0; p < mask.size(); ++p) {
-        mask[p] = !film.holes[p] && film.flag.pixels[p] >= kMinFlag;
+        mask[p] = (!only || (*only)[p]) && !film.holes[p] && film.flag.pixels[p] >= kMinFlag;
         any = any || mask[p];
     }
     if (!any) return film;

@@ -15,6 +15,7 @@
 #include "odibr/image_io.h"
 #include "odibr/interrupt.h"
 #include "ray/ray_renderer.h"
+#include "render/frame_renderer.h"
 #include "render/layered_renderer.h"
 #include "render/view_output.h"
 #include "warp/forward_warper.h"
@@ -180,14 +181,8 @@ std::unique_ptr<Renderer> makeRenderer(std::shared_ptr<const LightField> light_f
                                              plainRenderer(std::move(parallax), options, radius));
 }
 
-namespace {
-
-// The rendering half of a run: the renderer made and prepared, every view rendered, inpainted
-// and handed to the sink. `report` already holds what set-up measured.
-void renderInto(RenderReport& report, std::shared_ptr<const LightField> light_field,
-                const std::vector<Camera>& views, const RenderOptions& options,
-                std::chrono::steady_clock::time_point start,
-                const std::function<void(const RenderReport&)>& on_setup, const ViewSink& sink) {
+FrameRenderer frameRenderer(RenderReport& report, std::shared_ptr<const LightField> light_field,
+                            const std::vector<Camera>& views, const RenderOptions& options) {
     report.method = options.method;
     report.options = options;
     report.inputs = light_field->views.size();
@@ -197,10 +192,24 @@ void renderInto(RenderReport& report, std::shared_ptr<const LightField> light_fi
     chosen.blend.window.radius = report.radius.radius;
     const std::vector<ParallaxLayer> layers =
         parallaxLayersFor(*light_field, options, &report.view_dependent);
-    const bool layered = std::any_of(layers.begin(), layers.end(),
-                                     [](const ParallaxLayer& l) { return !l.empty(); });
-    const std::unique_ptr<Renderer> renderer =
-        makeRenderer(std::move(light_field), chosen, views, layers);
+    FrameRenderer made;
+    made.layered = std::any_of(layers.begin(), layers.end(),
+                               [](const ParallaxLayer& l) { return !l.empty(); });
+    made.renderer = makeRenderer(std::move(light_field), chosen, views, layers);
+    return made;
+}
+
+namespace {
+
+// The rendering half of a run: the renderer made and prepared, every view rendered, inpainted
+// and handed to the sink. `report` already holds what set-up measured.
+void renderInto(RenderReport& report, std::shared_ptr<const LightField> light_field,
+                const std::vector<Camera>& views, const RenderOptions& options,
+                std::chrono::steady_clock::time_point start,
+                const std::function<void(const RenderReport&)>& on_setup, const ViewSink& sink) {
+    const FrameRenderer made = frameRenderer(report, std::move(light_field), views, options);
+    const Renderer* renderer = made.renderer.get();
+    const bool layered = made.layered;
     renderer->prepare(views);
     report.setup_seconds = secondsSince(start);
     if (on_setup) on_setup(report);

@@ -1,5 +1,6 @@
 #include "view_output.h"
 
+#include "odibr/atomic_file.h"
 #include "odibr/image_io.h"
 #include "odibr/lightfield.h"
 
@@ -55,9 +56,14 @@ OutputLayout outputLayoutOf(const FolderRender& request, const LightField& light
 }
 
 ViewOutput::ViewOutput(fs::path out, std::vector<CameraEntry> views, OutputLayout layout)
+    : ViewOutput(out, views, layout, cameraListText(outputCameraList(views, layout))) {}
+
+ViewOutput::ViewOutput(fs::path out, std::vector<CameraEntry> views, OutputLayout layout,
+                       std::string cameras_json)
     : m_out(std::move(out)),
       m_views(std::move(views)),
       m_layout(std::move(layout)),
+      m_cameras_json(std::move(cameras_json)),
       m_colour(m_views.size()),
       m_depth(m_views.size()) {}
 
@@ -94,7 +100,7 @@ void ViewOutput::commit() {
             if (file) file->commit();
         }
     }
-    writeCameraList(m_out / "cameras.json", outputCameraList(m_views, m_layout));
+    writeTextAtomically(m_out / "cameras.json", m_cameras_json);
 }
 
 }  // namespace odibr

@@ -29,6 +29,10 @@ struct OutputLayout {
 class ViewOutput {
   public:
     ViewOutput(std::filesystem::path out, std::vector<CameraEntry> views, OutputLayout layout);
+    // The same with cameras.json given as its text (outputCameraList's, kept as written, since
+    // camera parameters read back from text need not be the same to the last bit).
+    ViewOutput(std::filesystem::path out, std::vector<CameraEntry> views, OutputLayout layout,
+               std::string cameras_json);
     ~ViewOutput();
     ViewOutput(const ViewOutput&) = delete;
     ViewOutput& operator=(const ViewOutput&) = delete;
@@ -46,6 +50,7 @@ class ViewOutput {
     std::filesystem::path m_out;
     std::vector<CameraEntry> m_views;
     OutputLayout m_layout;
+    std::string m_cameras_json;
     std::vector<std::unique_ptr<YuvWriter>> m_colour, m_depth;
 };
 

@@ -1,0 +1,77 @@
+// The merge of a render job: its parts assembled into whole views, written as one process
+// writes them.
+
+#include <nlohmann/json.hpp>
+#include <system_error>
+
+#include "job.h"
+#include "odibr/atomic_file.h"
+#include "odibr/error.h"
+#include "parts.h"
+
+namespace odibr {
+
+namespace fs = std::filesystem;
+
+namespace {
+
+// The part files of the job that are not there: how many, and the first.
+void requireEveryPart(const PlannedRenderJob& job, const fs::path& dir) {
+    std::size_t missing = 0;
+    std::string first;
+    for (std::size_t i = 0; i < job.partCount(); ++i) {
+        if (fs::exists(job.partFile(dir, i))) continue;
+        if (missing++ == 0) first = job.partName(i);
+    }
+    if (missing > 0) {
+        throw Error((dir / kPartsFolder).string(), "parts", first,
+                    std::to_string(missing) + " of " + std::to_string(job.partCount()) +
+                        " parts are not finished yet (the first is named); run the shards that "
+                        "render them");
+    }
+}
+
+}  // namespace
+
+std::size_t mergeRenderJob(const fs::path& dir) {
+    const PlannedRenderJob job = readRenderJob(dir);
+    const std::size_t views = job.views.size() * job.frameCount();
+    const fs::path parts = dir / kPartsFolder;
+    if (!fs::exists(parts) && fs::exists(dir / "cameras.json")) return views;  // merged before
+    requireEveryPart(job, dir);
+
+    ViewOutput output(dir, job.views, job.layout, job.cameras_json);
+    nlohmann::json reports = nlohmann::json::array();
+    std::size_t index = 0;  // of the first part of the next view
+    for (std::size_t k = 0; k < job.frameCount(); ++k) {
+        const std::vector<Camera> moved = job.viewsOfFrame(k);
+        for (std::size_t v = 0; v < moved.size(); ++v) {
+            const Camera& view = moved[v];
+            Film film(view.width, view.height);
+            for (int t = 0; t < job.tiles.count(); ++t, ++index) {
+                const PixelRect rect = tileRect(job.tiles, view.width, view.height, t);
+                pasteFilm(film, readPart(job.partFile(dir, index), rect.width(), rect.height()),
+                          rect);
+            }
+            // As one process does: holes filled on the whole view, the mask left as rendered.
+            const std::size_t filled = job.inpaint == Inpaint::Depth ? fillHoles(film) : 0;
+            output.write(k, v, view, film);
+            if (k == 0) {
+                reports.push_back({{"name", view.name}, {"hole_fraction", film.holeFraction()}});
+                if (job.inpaint != Inpaint::None) reports.back()["filled_pixels"] = filled;
+            }
+        }
+    }
+    output.commit();
+    const nlohmann::json report = {{"render", job.definition.at("render")},
+                                   {"parts", job.partCount()},
+                                   {"tiles", job.definition.at("tiles")},
+                                   {"frames", job.frameCount()},
+                                   {"views", reports}};
+    writeTextAtomically(dir / "report.json", report.dump(1) + "\n");
+    std::error_code ignored;
+    fs::remove_all(parts, ignored);
+    return views;
+}
+
+}  // namespace odibr

@@ -1,0 +1,101 @@
+#include "parts.h"
+
+#include <string>
+#include <system_error>
+
+#include "odibr/error.h"
+#include "odibr/image_io.h"
+
+namespace odibr {
+
+namespace fs = std::filesystem;
+
+namespace {
+
+constexpr int kChannels = 6;  // R, G, B, depth, weight, hole; then the flag, when there is one
+
+}  // namespace
+
+Film cropFilm(const Film& film, const PixelRect& rect) {
+    Film tile(rect.width(), rect.height());
+    if (!film.flag.empty()) tile.flag = Image(rect.width(), rect.height(), 1);
+    for (int y = 0; y < rect.height(); ++y) {
+        for (int x = 0; x < rect.width(); ++x) {
+            const std::size_t from = std::size_t(y + rect.y0) * film.width() + (x + rect.x0);
+            const std::size_t to = std::size_t(y) * rect.width() + x;
+            for (int k = 0; k < 3; ++k) tile.rgb.pixels[3 * to + k] = film.rgb.pixels[3 * from + k];
+            tile.depth.pixels[to] = film.depth.pixels[from];
+            tile.weight.pixels[to] = film.weight.pixels[from];
+            tile.holes[to] = film.holes[from];
+            if (!film.flag.empty()) tile.flag.pixels[to] = film.flag.pixels[from];
+        }
+    }
+    return tile;
+}
+
+void pasteFilm(Film& film, const Film& tile, const PixelRect& rect) {
+    if (!tile.flag.empty() && film.flag.empty()) film.flag = Image(film.width(), film.height(), 1);
+    for (int y = 0; y < rect.height(); ++y) {
+        for (int x = 0; x < rect.width(); ++x) {
+            const std::size_t to = std::size_t(y + rect.y0) * film.width() + (x + rect.x0);
+            const std::size_t from = std::size_t(y) * rect.width() + x;
+            for (int k = 0; k < 3; ++k) film.rgb.pixels[3 * to + k] = tile.rgb.pixels[3 * from + k];
+            film.depth.pixels[to] = tile.depth.pixels[from];
+            film.weight.pixels[to] = tile.weight.pixels[from];
+            film.holes[to] = tile.holes[from];
+            if (!tile.flag.empty()) film.flag.pixels[to] = tile.flag.pixels[from];
+        }
+    }
+}
+
+void writePart(const fs::path& file, const Film& tile) {
+    const int channels = kChannels + (tile.flag.empty() ? 0 : 1);
+    Image packed(tile.width(), tile.height(), channels);
+    for (std::size_t p = 0; p < tile.holes.size(); ++p) {
+        float* out = &packed.pixels[p * std::size_t(channels)];
+        for (int k = 0; k < 3; ++k) out[k] = tile.rgb.pixels[3 * p + k];
+        out[3] = tile.depth.pixels[p];
+        out[4] = tile.weight.pixels[p];
+        out[5] = tile.holes[p] ? 1.0f : 0.0f;
+        if (!tile.flag.empty()) out[6] = tile.flag.pixels[p];
+    }
+    writeImageFile(file, packed, SampleType::Float);
+}
+
+Film readPart(const fs::path& file, int width, int height) {
+    const StoredImage stored = readImageFile(file, "render part");
+    const Image& packed = stored.image;
+    const int channels = packed.channels;
+    if (!stored.is_float || packed.width != width || packed.height != height ||
+        (channels != kChannels && channels != kChannels + 1)) {
+        throw Error(file.string(), "",
+                    std::to_string(packed.width) + "x" + std::to_string(packed.height) + ", " +
+                        std::to_string(channels) + " channels",
+                    "not a part of this job (expected " + std::to_string(width) + "x" +
+                        std::to_string(height) + " float); remove it to render it again");
+    }
+    Film tile(width, height);
+    if (channels > kChannels) tile.flag = Image(width, height, 1);
+    for (std::size_t p = 0; p < tile.holes.size(); ++p) {
+        const float* in = &packed.pixels[p * std::size_t(channels)];
+        for (int k = 0; k < 3; ++k) tile.rgb.pixels[3 * p + k] = in[k];
+        tile.depth.pixels[p] = in[3];
+        tile.weight.pixels[p] = in[4];
+        tile.holes[p] = in[5] != 0;
+        if (channels > kChannels) tile.flag.pixels[p] = in[6];
+    }
+    return tile;
+}
+
+void removePartTemporaries(const fs::path& folder, const std::set<std::string>& parts) {
+    std::error_code ignored;
+    for (const auto& item : fs::directory_iterator(folder, ignored)) {
+        // .<part>.tmp-<pid>.exr
+        const std::string name = item.path().filename().string();
+        const auto tmp = name.rfind(".tmp-");
+        if (name.empty() || name[0] != '.' || tmp == std::string::npos) continue;
+        if (parts.count(name.substr(1, tmp - 1))) fs::remove(item.path(), ignored);
+    }
+}
+
+}  // namespace odibr

@@ -10,6 +10,7 @@
 // mirror reflects. renderMirrorTruth gives, for view-dependent rendering, the depth of the
 // reflection itself and which pixels show a mirror.
 
+#include <cstddef>
 #include <filesystem>
 #include <limits>
 #include <optional>
@@ -19,6 +20,7 @@
 
 #include "odibr/camera.h"
 #include "odibr/image.h"
+#include "odibr/play.h"
 #include "odibr/rig.h"
 
 namespace odibr {
@@ -33,6 +35,9 @@ struct Texture {
     double period = 1;              // metres: checker cell, stripe period, noise lattice step
     Vec3d across = Vec3d::UnitX();  // stripes: direction across the stripes (unit)
     int octaves = 1;                // noise: octaves, each half the period of the last
+    // The pattern is evaluated at point − origin, so that an object which moves carries its
+    // texture along instead of sliding through it.
+    Vec3d origin = Vec3d::Zero();
 };
 [[nodiscard]] Vec3d albedoAt(const Texture& texture, const Vec3d& point);
 
@@ -121,8 +126,14 @@ struct SynthScene {
 //           two screens (1.6 and 2.6 m away); rods are named "rod <direction> ...". Ambient 1
 //           (shade = albedo), so a pixel's colour mixes a rod's and its background's in
 //           proportion to the rod's coverage of the pixel
+//   moving  the room with a checkered ball of radius 0.4 m that circles 1 m around
+//           (2.5, 0, 0.3), ahead of the rig and clear of the room's objects, once every 24
+//           frames, and a 0.6 m noise-textured cube that slides to and fro along the floor at
+//           x = 4.3 between y −1.5 and 1.0 in the same period; both carry their textures along
+// Every scene is a function of the frame (from 0); all but `moving` are the same at every frame.
 [[nodiscard]] std::vector<std::string> sceneNames();
-[[nodiscard]] SynthScene makeScene(const std::string& name);  // odibr::Error on unknown names
+// odibr::Error on unknown names.
+[[nodiscard]] SynthScene makeScene(const std::string& name, std::size_t frame = 0);
 
 // Renders colour (linear RGB, 3 channels) and depth (1 channel) of one view; samples ≥ 1 per
 // axis (1 traces the pixel centre only). TBB-parallel over rows; deterministic.
@@ -163,7 +174,7 @@ void renderMirrorTruth(const SynthScene& scene, const Camera& camera, Image& vir
                                           const std::optional<Vec3d>& focus = std::nullopt);
 
 struct SynthStats {
-    std::size_t views = 0;
+    std::size_t views = 0, frames = 1;
     double seconds = 0;
     double depth_near = 0, depth_far = 0;  // the range the views' depth actually spans
 };
@@ -176,6 +187,16 @@ struct SynthStats {
 SynthStats writeSyntheticViews(const SynthScene& scene, const std::vector<Camera>& cameras,
                                int samples, const std::filesystem::path& dir,
                                const std::string& content_name, bool truth_layers = false);
+// A video light field, `frames` holding the scene at each frame: per camera the image sequences
+// <name>_color_%04d.png and <name>_depth_%04d.exr (truth layers <name>_virtual_depth_%04d.exr and
+// <name>_mirror_%04d.png), and cameras.json with Frames_number and Depth_range over every frame.
+// One scene writes the still light field above. With poses (one per frame at least), frame k
+// sees every camera moved by poses[k] (cameraMovedBy), as render --poses moves its views;
+// cameras.json keeps them unmoved, as render's does.
+SynthStats writeSyntheticViews(const std::vector<SynthScene>& frames,
+                               const std::vector<Camera>& cameras, int samples,
+                               const std::filesystem::path& dir, const std::string& content_name,
+                               bool truth_layers = false, const std::vector<Pose>& poses = {});
 // The rig's light field in DIR and the gt views' in DIR/gt (skipped when gt is empty), the
 // truth layers with the gt views only.
 struct SynthLightFieldStats {
@@ -186,5 +207,13 @@ SynthLightFieldStats writeSyntheticLightField(const SynthScene& scene,
                                               const std::vector<Camera>& gt, int samples,
                                               const std::filesystem::path& dir,
                                               bool gt_truth_layers = false);
+// The same as videos of `frames` (one scene per frame), rig and gt alike; the gt views follow
+// gt_poses when given.
+SynthLightFieldStats writeSyntheticLightField(const std::vector<SynthScene>& frames,
+                                              const std::vector<Camera>& rig,
+                                              const std::vector<Camera>& gt, int samples,
+                                              const std::filesystem::path& dir,
+                                              bool gt_truth_layers = false,
+                                              const std::vector<Pose>& gt_poses = {});
 
 }  // namespace odibr

@@ -1,5 +1,6 @@
-// odibr synth --scene NAME --rig SPEC --res N --out DIR: renders an exact synthetic light
-// field (colour and depth of every rig camera) and its ground-truth views in DIR/gt.
+// odibr synth --scene NAME --rig SPEC --res N --out DIR [--frames N]: renders an exact synthetic
+// light field (colour and depth of every rig camera) and its ground-truth views in DIR/gt, with
+// --frames a video light field of the scene's first N frames.
 
 #include <cstdio>
 #include <memory>
@@ -14,22 +15,30 @@ namespace odibr::cli {
 namespace {
 
 struct SynthArgs {
-    std::string scene, rig, res, out, gt = "default", projection = "perspective";
+    std::string scene, rig, res, out, gt = "default", projection = "perspective", poses;
     double fov = 90;
     int samples = 4;
+    int frames = 1;
     int threads = 0;
     bool truth_layers = false;
 };
 
 void printStats(const char* what, const SynthStats& s, const std::string& dir) {
-    std::printf("  %-3s %4zu views in %7.3f s, depth %.4g-%.4g m -> %s\n", what, s.views, s.seconds,
-                s.depth_near, s.depth_far, dir.c_str());
+    std::printf("  %-3s %4zu views", what, s.views);
+    if (s.frames > 1) std::printf(" x %zu frames", s.frames);
+    std::printf(" in %7.3f s, depth %.4g-%.4g m -> %s\n", s.seconds, s.depth_near, s.depth_far,
+                dir.c_str());
 }
 
 int runSynth(const SynthArgs& args) {
     const auto threads = limitThreads(args.threads);
     // Everything that can fail on bad input happens before OUT is touched.
-    const SynthScene scene = makeScene(args.scene);
+    if (args.frames < 1) {
+        throw Error("", "--frames", std::to_string(args.frames), "expected >= 1");
+    }
+    std::vector<SynthScene> frames;
+    for (int k = 0; k < args.frames; ++k) frames.push_back(makeScene(args.scene, std::size_t(k)));
+    const SynthScene& scene = frames.front();
     if (args.samples < 1) {
         throw Error("", "--samples", std::to_string(args.samples), "expected >= 1");
     }
@@ -37,12 +46,20 @@ int runSynth(const SynthArgs& args) {
     const RigSpec spec = parseRigSpec(args.rig, "--rig");
     const std::vector<Camera> rig = makeRig(spec, settings);
     const std::vector<Camera> gt = gtViews(args.gt, rig, settings, scene.focus);
+    const std::vector<Pose> poses =
+        args.poses.empty() ? std::vector<Pose>{} : readPoseTrace(args.poses);
+    if (!poses.empty() && poses.size() < frames.size()) {
+        throw Error(args.poses, "poses", std::to_string(poses.size()),
+                    "expected one per frame (--frames " + std::to_string(args.frames) + ")");
+    }
 
-    std::printf("scene %s, rig %s, %dx%d, %dx%d samples\n", scene.name.c_str(),
+    std::printf("scene %s, rig %s, %dx%d, %dx%d samples", scene.name.c_str(),
                 rigSpecText(spec).c_str(), settings.width, settings.height, args.samples,
                 args.samples);
+    if (args.frames > 1) std::printf(", %d frames", args.frames);
+    std::printf("\n");
     const SynthLightFieldStats stats =
-        writeSyntheticLightField(scene, rig, gt, args.samples, args.out, args.truth_layers);
+        writeSyntheticLightField(frames, rig, gt, args.samples, args.out, args.truth_layers, poses);
     printStats("rig", stats.rig, args.out);
     if (!gt.empty()) printStats("gt", stats.gt, args.out + "/gt");
     return 0;
@@ -53,7 +70,7 @@ int runSynth(const SynthArgs& args) {
 Subcommand addSynth(CLI::App& app) {
     auto* sub = app.add_subcommand("synth", "Render an exact synthetic light field with gt views");
     auto args = std::make_shared<SynthArgs>();
-    sub->add_option("--scene", args->scene, "Scene: plane | room | mirror | deep | thin")
+    sub->add_option("--scene", args->scene, "Scene: plane | room | mirror | deep | thin | moving")
         ->required();
     sub->add_option("--rig", args->rig, "Rig spec, e.g. icosphere:2:0.4 (see odibr rig)")
         ->required();
@@ -70,6 +87,12 @@ Subcommand addSynth(CLI::App& app) {
                     "GT views: default (= centre+rings, +facing with a focus) | centre | rings | "
                     "facing | none | FILE.json | RIG SPEC, joined by +")
         ->capture_default_str();
+    sub->add_option("--frames", args->frames,
+                    "Frames: more than 1 writes a video light field (image sequences)")
+        ->capture_default_str();
+    sub->add_option("--poses", args->poses,
+                    "Pose trace (X,Y,Z,Yaw,Pitch,Roll per line): frame k of the gt views moved "
+                    "by line k, as render --poses moves its views");
     sub->add_flag("--truth-layers", args->truth_layers,
                   "Also write each gt view's <Name>_virtual_depth.exr and <Name>_mirror.png");
     sub->add_option("--threads", args->threads, "Worker threads (0 = all cores)")

@@ -273,19 +273,41 @@ SynthScene thinScene() {
     return s;
 }
 
+// The room with two objects on periodic paths, placed from the frame number alone so that any
+// frame can be rendered by itself.
+SynthScene movingScene(std::size_t frame) {
+    SynthScene s = roomScene();
+    s.name = "moving";
+    constexpr int kPeriod = 24;
+    const double phase = 2 * kPi * double(frame % kPeriod) / kPeriod;
+    // Clear of the ball below it, the crate and the shelf; seen by every view facing +X.
+    const Vec3d ball = Vec3d(2.5, 0, 0.3) + Vec3d(std::cos(phase), std::sin(phase), 0);
+    Texture ball_texture = checker({0.55, 0.15, 0.6}, {0.95, 0.9, 0.8}, 0.1);
+    ball_texture.origin = ball;
+    add(s, "moving ball", Sphere{ball, 0.4}, ball_texture);
+    // Sunk 1 cm into the floor: a bottom face flush with it would tie with the floor.
+    const Vec3d cube(4.3, -0.25 + 1.25 * std::sin(phase), -1.21);
+    Texture cube_texture = noise({0.1, 0.45, 0.5}, {0.9, 0.95, 0.6}, 0.08, 2);
+    cube_texture.origin = cube;
+    add(s, "sliding cube", boxAround(cube, Vec3d::Constant(0.6)), cube_texture);
+    return s;
+}
+
 }  // namespace
 
 std::vector<std::string> sceneNames() {
-    return {"plane", "room", "mirror", "deep", "thin"};
+    return {"plane", "room", "mirror", "deep", "thin", "moving"};
 }
 
-SynthScene makeScene(const std::string& name) {
+SynthScene makeScene(const std::string& name, std::size_t frame) {
     if (name == "plane") return planeScene();
     if (name == "room") return roomScene();
     if (name == "mirror") return mirrorScene();
     if (name == "deep") return deepScene();
     if (name == "thin") return thinScene();
-    throw Error("", "scene", name, "unknown scene; expected plane, room, mirror, deep or thin");
+    if (name == "moving") return movingScene(frame);
+    throw Error("", "scene", name,
+                "unknown scene; expected plane, room, mirror, deep, thin or moving");
 }
 
 }  // namespace odibr

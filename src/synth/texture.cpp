@@ -36,7 +36,7 @@ double valueNoise(const Vec3d& p) {
 }  // namespace
 
 Vec3d albedoAt(const Texture& tex, const Vec3d& point) {
-    const Vec3d p = point / tex.period;
+    const Vec3d p = (point - tex.origin) / tex.period;
     switch (tex.pattern) {
         case Texture::Pattern::Constant:
             return tex.a;

@@ -36,6 +36,10 @@ struct FilmFiles {
     std::string color, depth, holes;
 };
 [[nodiscard]] FilmFiles filmFilesOf(const std::string& name);
+// Frame k of a rendered video view is the view <name>_f<k> (4 digits, frameFileName fills the
+// pattern in), so its files are filmFilesOf(name + that) and the sequence's pattern is name +
+// kFilmFramePattern.
+inline constexpr const char* kFilmFramePattern = "_f%04d";
 void writeFilm(const std::filesystem::path& dir, const std::string& name, const Film& film);
 
 }  // namespace odibr

@@ -1,4 +1,5 @@
-// odibr eval PRED_DIR GT_DIR: compares rendered views with ground truth by camera name.
+// odibr eval PRED_DIR GT_DIR: compares rendered views with ground truth by camera name, a video
+// frame by frame.
 
 #include <cmath>
 #include <cstdio>
@@ -13,6 +14,7 @@
 #include "odibr/image_io.h"
 #include "odibr/lightfield.h"
 #include "odibr/metrics.h"
+#include "options.h"
 
 namespace odibr::cli {
 
@@ -21,7 +23,7 @@ namespace fs = std::filesystem;
 namespace {
 
 struct EvalArgs {
-    std::string prediction, ground_truth, json, out;
+    std::string prediction, ground_truth, json, out, frames;
     bool heatmap = false, histogram = false, edge_mask = false;
 };
 
@@ -54,14 +56,27 @@ Image sizedAs(const fs::path& file, StoredImage stored, const Camera& camera) {
     return std::move(stored.image);
 }
 
+// One frame of one view: the prediction's frame and the ground truth's frame it shows.
+struct Frame {
+    std::size_t predicted = 0, truth = 0;
+};
+
+// The name of the files a render writes beside a view's colour: <Name>_f<k> for frame k of an
+// image sequence (render --frames), <Name> otherwise.
+std::string filmNameOf(const CameraEntry& entry, std::size_t frame) {
+    const bool sequence = frameFileName(entry.color_file, 0) != entry.color_file;
+    return entry.camera.name + (sequence ? frameFileName(kFilmFramePattern, frame) : "");
+}
+
 // One rendered view and its ground truth; no holes when the view has no hole mask.
 EncodedPair loadPair(const fs::path& pred_dir, const CameraEntry& entry, const fs::path& gt_dir,
-                     const CameraEntry& truth) {
+                     const CameraEntry& truth, Frame frame) {
     // Colour is validated as a light field's (size, channels, bit depth).
-    const Image prediction = loadColor(colorFileOf(pred_dir, entry), entry);
-    const Image reference = loadColor(colorFileOf(gt_dir, truth), truth);
+    const Image prediction =
+        loadColor(colorFileOf(pred_dir, entry, frame.predicted), entry, frame.predicted);
+    const Image reference = loadColor(colorFileOf(gt_dir, truth, frame.truth), truth, frame.truth);
     std::vector<std::uint8_t> holes;
-    const fs::path hole_file = pred_dir / filmFilesOf(entry.camera.name).holes;
+    const fs::path hole_file = pred_dir / filmFilesOf(filmNameOf(entry, frame.predicted)).holes;
     if (fs::exists(hole_file)) {
         const Image mask = sizedAs(
             hole_file, readImageFile(hole_file, "camera '" + entry.camera.name + "' hole mask"),
@@ -75,20 +90,21 @@ EncodedPair loadPair(const fs::path& pred_dir, const CameraEntry& entry, const f
 }
 
 // The ground-truth depth map of a view, or an empty image when the truth has none.
-Image truthDepthOf(const fs::path& gt_dir, const CameraEntry& truth, const Camera& view) {
-    const fs::path gt_file = depthFileOf(gt_dir, truth);
+Image truthDepthOf(const fs::path& gt_dir, const CameraEntry& truth, const Camera& view,
+                   std::size_t frame) {
+    const fs::path gt_file = depthFileOf(gt_dir, truth, frame);
     if (!fs::exists(gt_file)) return {};
     std::size_t invalid = 0;
-    Image reference = loadDepth(gt_file, truth, invalid);
+    Image reference = loadDepth(gt_file, truth, invalid, frame);
     checkSizeAs(gt_file, reference, view);
     return reference;
 }
 
 // Relative depth error where the rendered depth (<Name>_depth.exr) and a ground-truth depth
 // both exist; nothing otherwise.
-DepthError depthErrorOf(const fs::path& pred_dir, const CameraEntry& entry,
+DepthError depthErrorOf(const fs::path& pred_dir, const CameraEntry& entry, std::size_t frame,
                         const Image& truth_depth, const std::vector<std::uint8_t>& holes) {
-    const fs::path pred_file = pred_dir / filmFilesOf(entry.camera.name).depth;
+    const fs::path pred_file = pred_dir / filmFilesOf(filmNameOf(entry, frame)).depth;
     if (!fs::exists(pred_file) || truth_depth.pixels.empty()) return {};
     // A rendered depth map is planar for perspective views whatever the view's DepthType.
     CameraEntry rendered = entry;
@@ -142,6 +158,30 @@ void writeEdgeMask(const fs::path& dir, const std::string& name, const Image& tr
     writeImageFile(dir / (name + "_edge_band.png"), mask, SampleType::Uint8);
 }
 
+// Which frame of the ground truth each of the prediction's `predicted` frames shows: --frames
+// START:COUNT names them (COUNT = predicted); by default frame k shows frame k, or the one frame
+// of a still ground truth.
+std::vector<Frame> framesToCompare(const EvalArgs& args, std::size_t predicted,
+                                   const fs::path& gt_file) {
+    const std::size_t available = framesOfLightField(gt_file);
+    FrameRange range{0, predicted};
+    if (!args.frames.empty()) {
+        range = parseFrameRange(args.frames, available);
+        if (range.count != predicted) {
+            throw Error("", "--frames", args.frames,
+                        "the prediction holds " + std::to_string(predicted) + " frames");
+        }
+    } else if (available > 1 && predicted > available) {
+        throw Error(gt_file.string(), "Frames_number", std::to_string(available),
+                    "the prediction holds " + std::to_string(predicted) + " frames");
+    }
+    std::vector<Frame> frames;
+    for (std::size_t k = 0; k < predicted; ++k) {
+        frames.push_back({k, available == 1 && args.frames.empty() ? 0 : range.start + k});
+    }
+    return frames;
+}
+
 int runEval(const EvalArgs& args) {
     const fs::path pred_file = cameraFileOf(args.prediction);
     const fs::path gt_file = cameraFileOf(args.ground_truth);
@@ -167,6 +207,14 @@ int runEval(const EvalArgs& args) {
         }
         matches.push_back(found->second);
     }
+    const std::size_t predicted_frames = framesOfLightField(pred_file);
+    const std::vector<Frame> frames = framesToCompare(args, predicted_frames, gt_file);
+    // A video's rows and views are labelled with the frame: <Name>_f<k>, as render names them.
+    const auto label = [&](const CameraEntry& entry, Frame frame) {
+        return predicted_frames > 1
+                   ? entry.camera.name + frameFileName(kFilmFramePattern, frame.predicted)
+                   : entry.camera.name;
+    };
 
     // First every figure: whatever can fail on bad input fails before a file is written.
     nlohmann::json views = nlohmann::json::array();
@@ -175,22 +223,26 @@ int runEval(const EvalArgs& args) {
                 "holes %", "ssim", "ws_psnr", "depth_med %", "depth_p95 %", "psnr_edge",
                 "psnr_smooth");
     bool any_edge_band = false;
-    for (std::size_t i = 0; i < predicted.cameras.size(); ++i) {
-        const CameraEntry& entry = predicted.cameras[i];
-        const EncodedPair pair = loadPair(pred_dir, entry, gt_dir, *matches[i]);
-        const Image truth_depth = truthDepthOf(gt_dir, *matches[i], entry.camera);
-        const bool has_band = !truth_depth.pixels.empty();
-        const std::vector<std::uint8_t> band =
-            has_band ? depthEdgeBand(truth_depth) : std::vector<std::uint8_t>{};
-        const DepthError depth = depthErrorOf(pred_dir, entry, truth_depth, pair.holes);
-        const ViewFigures values = evaluateView(pair, entry.camera, depth, band);
-        figures.push_back(values);
-        any_edge_band = any_edge_band || has_band;
-        printRow(entry.camera.name, values);
-        std::fflush(stdout);
-        nlohmann::json view = figuresJson(values, has_band);
-        view["name"] = entry.camera.name;
-        views.push_back(std::move(view));
+    for (const Frame frame : frames) {
+        for (std::size_t i = 0; i < predicted.cameras.size(); ++i) {
+            const CameraEntry& entry = predicted.cameras[i];
+            const EncodedPair pair = loadPair(pred_dir, entry, gt_dir, *matches[i], frame);
+            const Image truth_depth = truthDepthOf(gt_dir, *matches[i], entry.camera, frame.truth);
+            const bool has_band = !truth_depth.pixels.empty();
+            const std::vector<std::uint8_t> band =
+                has_band ? depthEdgeBand(truth_depth) : std::vector<std::uint8_t>{};
+            const DepthError depth =
+                depthErrorOf(pred_dir, entry, frame.predicted, truth_depth, pair.holes);
+            const ViewFigures values = evaluateView(pair, entry.camera, depth, band);
+            figures.push_back(values);
+            any_edge_band = any_edge_band || has_band;
+            printRow(label(entry, frame), values);
+            std::fflush(stdout);
+            nlohmann::json view = figuresJson(values, has_band);
+            view["name"] = entry.camera.name;
+            if (predicted_frames > 1) view["frame"] = frame.predicted;
+            views.push_back(std::move(view));
+        }
     }
     const ViewFigures mean = meanFigures(figures);
     printRow("mean", mean);
@@ -198,13 +250,16 @@ int runEval(const EvalArgs& args) {
     if (args.heatmap || args.histogram || args.edge_mask) {
         const fs::path dir = args.out.empty() ? pred_dir : fs::path(args.out);
         fs::create_directories(dir);
-        for (std::size_t i = 0; i < predicted.cameras.size(); ++i) {
-            const CameraEntry& entry = predicted.cameras[i];
-            writePictures(dir, entry.camera.name, loadPair(pred_dir, entry, gt_dir, *matches[i]),
-                          args.heatmap, args.histogram);
-            if (args.edge_mask) {
-                writeEdgeMask(dir, entry.camera.name,
-                              truthDepthOf(gt_dir, *matches[i], entry.camera));
+        for (const Frame frame : frames) {
+            for (std::size_t i = 0; i < predicted.cameras.size(); ++i) {
+                const CameraEntry& entry = predicted.cameras[i];
+                const std::string name = label(entry, frame);
+                writePictures(dir, name, loadPair(pred_dir, entry, gt_dir, *matches[i], frame),
+                              args.heatmap, args.histogram);
+                if (args.edge_mask) {
+                    writeEdgeMask(dir, name,
+                                  truthDepthOf(gt_dir, *matches[i], entry.camera, frame.truth));
+                }
             }
         }
     }
@@ -221,6 +276,9 @@ Subcommand addEval(CLI::App& app) {
     sub->add_option("PRED_DIR", args->prediction, "Folder written by odibr render")->required();
     sub->add_option("GT_DIR", args->ground_truth, "Ground-truth light field")->required();
     sub->add_option("--json", args->json, "Write the figures as JSON to this file");
+    sub->add_option("--frames", args->frames,
+                    "START:COUNT: the ground-truth frames a video prediction shows, as given to "
+                    "render --frames (default: frame k shows frame k)");
     sub->add_flag("--heatmap", args->heatmap,
                   "Write <Name>_error.png: the per-pixel grey error in false colour, holes red");
     sub->add_flag("--histogram", args->histogram,

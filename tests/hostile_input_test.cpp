@@ -455,6 +455,15 @@ std::vector<HostileCase> catalogue() {
              writeImage(f.gt / "view_color.png", kSize, 2 * kSize, 3, 0.5f, SampleType::Uint8);
          },
          {"gt/view_color.png", "camera 'view' colour size = 8x16", "declares Resolution 8x8"}},
+        {"EvalGroundTruthTooFewFrames",
+         T::Eval,
+         [](Fixture& f) {
+             f.predicted["Frames_number"] = 3;
+             f.predicted["cameras"][0]["NameColor"] = "view_f%04d.png";
+             f.truth["Frames_number"] = 2;
+             f.truth["cameras"][0]["NameColor"] = "view_color_%04d.png";
+         },
+         {"gt/cameras.json", "Frames_number = 2", "the prediction holds 3 frames"}},
     };
 }
 

@@ -1,5 +1,6 @@
 # odibr: the commands of the README.
 #   make demo   installs what is missing, builds, renders the embedded sample and evaluates it
+#   make demo-video  the same for the embedded video sample, frame by frame along a pose trace
 #   make test   installs what is missing, builds and runs the test suite
 #   make test-asan  builds the test suite with AddressSanitizer + UndefinedBehaviorSanitizer
 #                   (gcc) in build-asan/ and runs it
@@ -17,7 +18,7 @@ JOBS ?= $(shell nproc)
 # before exit, so no suppression can name them).
 ASAN_EXCLUDE ?= MpiRanks
 
-.PHONY: all deps configure build test test-asan fuzz demo bench bench-results format clean
+.PHONY: all deps configure build test test-asan fuzz demo demo-video bench bench-results format clean
 
 all: build
 
@@ -49,6 +50,9 @@ fuzz:
 
 demo: build
 	@./scripts/demo.sh $(BUILD)
+
+demo-video: build
+	@./scripts/demo_video.sh $(BUILD)
 
 bench: configure
 	@cmake --build $(BUILD) -j $(JOBS) --target odibr_bench odibr_render_bench

@@ -10,6 +10,7 @@
 #include <memory>
 #include <nlohmann/json.hpp>
 #include <string>
+#include <variant>
 #include <vector>
 
 #include "odibr/camera_json.h"
@@ -52,6 +53,43 @@ double psnrValidOf(const nlohmann::json& report, const std::string& name, int fr
     }
     ADD_FAILURE() << "no view " << name << " frame " << frame;
     return 0;
+}
+
+// The moving objects carry their textures along, and the motion repeats every 24 frames.
+TEST(SynthVideo, MovingSceneCarriesItsTexturesAlong) {
+    const auto object = [](const SynthScene& scene, const std::string& name) {
+        for (const SynthObject& o : scene.objects) {
+            if (o.name == name) return o;
+        }
+        ADD_FAILURE() << "no " << name;
+        return SynthObject{};
+    };
+    const SynthScene first = makeScene("moving", 0), later = makeScene("moving", 7);
+    const SynthObject ball0 = object(first, "moving ball"), ball7 = object(later, "moving ball");
+    const Vec3d c0 = std::get<Sphere>(ball0.shape).centre,
+                c7 = std::get<Sphere>(ball7.shape).centre;
+    EXPECT_GT((c7 - c0).norm(), 1.0);
+    int differs_in_place = 0;
+    for (int i = 0; i < 50; ++i) {
+        const Vec3d d =
+            0.4 * Vec3d(std::sin(1.3 * i), std::cos(0.7 * i), std::sin(2.9 * i)).normalized();
+        EXPECT_EQ(albedoAt(ball0.material.texture, c0 + d),
+                  albedoAt(ball7.material.texture, c7 + d));
+        differs_in_place +=
+            albedoAt(ball0.material.texture, c0 + d) != albedoAt(ball0.material.texture, c7 + d);
+    }
+    // No accident of the pattern: the texture read at the same offsets from the old centre differs.
+    EXPECT_GT(differs_in_place, 5);
+
+    CameraSettings settings;
+    settings.width = settings.height = 24;
+    const Camera view = makeRig(parseRigSpec("plane:1:1:0.1"), settings).front();
+    Image at0, at24, at3, depth;
+    renderView(first, view, 1, at0, depth);
+    renderView(makeScene("moving", 24), view, 1, at24, depth);
+    renderView(makeScene("moving", 3), view, 1, at3, depth);
+    EXPECT_EQ(at0.pixels, at24.pixels);
+    EXPECT_NE(at0.pixels, at3.pixels);
 }
 
 // Ten frames of the moving scene through eight cameras, rendered with render --frames at three

@@ -36,7 +36,7 @@ CameraList outputCameraList(const std::vector<CameraEntry>& views, const OutputL
             entry.has_invalid_depth = true;
         } else {
             const FilmFiles files =
-                filmFilesOf(entry.camera.name + (layout.frames > 0 ? "_f%04d" : ""));
+                filmFilesOf(entry.camera.name + (layout.frames > 0 ? kFilmFramePattern : ""));
             entry.color_file = files.color;
             entry.depth_file = files.depth;
             entry.bit_depth_color = 8;
@@ -71,7 +71,7 @@ ViewOutput::~ViewOutput() = default;
 
 std::string ViewOutput::filmName(std::size_t frame, const std::string& view) const {
     if (m_layout.yuv) return "";
-    return m_layout.frames > 0 ? view + "_f" + frameFileName("%04d", frame) : view;
+    return m_layout.frames > 0 ? view + frameFileName(kFilmFramePattern, frame) : view;
 }
 
 void ViewOutput::write(std::size_t frame, std::size_t index, const Camera& view, const Film& film) {

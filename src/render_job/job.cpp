@@ -108,7 +108,7 @@ PartId PlannedRenderJob::part(std::size_t index) const {
 std::string PlannedRenderJob::partName(std::size_t index) const {
     const PartId id = part(index);
     std::string name = views[id.view].camera.name;
-    if (frames.count > 0) name += "_f" + frameFileName("%04d", id.frame);
+    if (frames.count > 0) name += frameFileName(kFilmFramePattern, id.frame);
     if (!tiles.whole()) {
         name += "_r" + std::to_string(id.tile / tiles.cols) + "c" +
                 std::to_string(id.tile % tiles.cols);

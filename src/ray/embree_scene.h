@@ -56,9 +56,6 @@ class SurfelScene {
     [[nodiscard]] const SurfelSet& surfels() const { return m_surfels; }
     // Surfel buffers plus the BVH Embree built for them.
     [[nodiscard]] std::size_t bytes() const { return m_surfels.bytes() + m_bvh_bytes; }
-    // The BVH's bytes, when scenes were built side by side on one device and its growth was
-    // shared out among them; a scene built alone measures its own.
-    void setBvhBytes(std::size_t bytes) { m_bvh_bytes = bytes; }
 
     struct Hit {
         float t;

@@ -1,7 +1,5 @@
 #include "scene_cache.h"
 
-#include <tbb/parallel_for.h>
-
 #include <algorithm>
 #include <cstdio>
 #include <numeric>
@@ -103,47 +101,25 @@ std::vector<std::shared_ptr<const SurfelScene>> SceneCache::acquire(
     for (int c : cameras) missing += m_scenes[c] ? 0 : estimateBytes(c);
     evictFor(missing, cameras);
 
-    // The missing scenes are built side by side: one scene's surfels and BVH alone leave
-    // cores idle (small views, serial parts of the BVH build).
-    std::vector<int> build;
-    for (int c : cameras) {
-        if (!m_scenes[c] && std::find(build.begin(), build.end(), c) == build.end()) {
-            build.push_back(c);
-        }
-    }
-    throwIfInterrupted();
-    const auto start = std::chrono::steady_clock::now();
-    const std::ptrdiff_t device_before = m_device.bytesInUse();
-    std::vector<std::unique_ptr<SurfelScene>> built(build.size());
-    tbb::parallel_for(std::size_t(0), build.size(), [&](std::size_t i) {
-        built[i] = std::make_unique<SurfelScene>(
-            m_device, buildSurfels(m_light_field.views[build[i]], m_origin, m_settings));
-    });
-    m_stats.build_seconds +=
-        std::chrono::duration<double>(std::chrono::steady_clock::now() - start).count();
-    // The device's growth is all the new BVHs: shared out by surfels.
-    std::size_t surfels = 0;
-    for (const auto& scene : built) surfels += scene->surfels().size();
-    const double bvh_bytes =
-        double(std::max<std::ptrdiff_t>(m_device.bytesInUse() - device_before, 0));
-    for (std::size_t i = 0; i < build.size(); ++i) {
-        SurfelScene& scene = *built[i];
-        if (build.size() > 1) {
-            scene.setBvhBytes(std::size_t(bvh_bytes * double(scene.surfels().size()) /
-                                          double(std::max<std::size_t>(surfels, 1))));
-        }
-        ++m_stats.builds;
-        m_stats.surfels += scene.surfels().size();
-        m_stats.bytes_built += scene.bytes();
-        m_stats.bytes_resident += scene.bytes();
-        m_scenes[build[i]] = std::move(built[i]);
-    }
-    m_stats.bytes_peak = std::max(m_stats.bytes_peak, m_stats.bytes_resident);
-
     std::vector<std::shared_ptr<const SurfelScene>> out;
     out.reserve(cameras.size());
     for (int c : cameras) {
-        m_recent.remove(c);
+        if (!m_scenes[c]) {
+            throwIfInterrupted();
+            const auto start = std::chrono::steady_clock::now();
+            auto scene = std::make_shared<const SurfelScene>(
+                m_device, buildSurfels(m_light_field.views[c], m_origin, m_settings));
+            m_stats.build_seconds +=
+                std::chrono::duration<double>(std::chrono::steady_clock::now() - start).count();
+            ++m_stats.builds;
+            m_stats.surfels += scene->surfels().size();
+            m_stats.bytes_built += scene->bytes();
+            m_stats.bytes_resident += scene->bytes();
+            m_stats.bytes_peak = std::max(m_stats.bytes_peak, m_stats.bytes_resident);
+            m_scenes[c] = std::move(scene);
+        } else {
+            m_recent.remove(c);
+        }
         m_recent.push_front(c);
         out.push_back(m_scenes[c]);
     }

@@ -17,7 +17,6 @@
 #include "odibr/disk_window.h"
 #include "odibr/lightfield.h"
 #include "ray/ray_renderer.h"
-#include "ray/scene_cache.h"
 #include "ray/surfels.h"
 #include "warp/forward_warper.h"
 
@@ -139,23 +138,6 @@ void BM_SceneBuild(benchmark::State& state) {
         double(stats.scene_bytes_peak) / double(std::max<std::size_t>(stats.surfels, 1));
 }
 BENCHMARK(BM_SceneBuild)->Unit(benchmark::kMillisecond)->UseRealTime()->MinTime(1.0);
-
-// The same scenes built one at a time (a cache asked for one camera after another): against
-// BM_SceneBuild, what building them side by side gains.
-void BM_SceneBuildOneAtATime(benchmark::State& state) {
-    const LightField& light_field = *sample().light_field;
-    std::size_t surfels = 0;
-    ProcessCpu cpu(state);
-    for (auto _ : state) {
-        SceneCache cache(light_field, sample().origin, {}, defaultMemoryBudget());
-        for (int c = 0; c < int(light_field.views.size()); ++c) (void)cache.acquire({c});
-        surfels = cache.stats().surfels;
-    }
-    cpu.stop();
-    state.counters["surfels/s"] =
-        benchmark::Counter(double(surfels), benchmark::Counter::kIsIterationInvariantRate);
-}
-BENCHMARK(BM_SceneBuildOneAtATime)->Unit(benchmark::kMillisecond)->UseRealTime()->MinTime(1.0);
 
 // The auto radius: median spacing and the coverage check on a sample of the view's rays.
 void BM_AutoRadius(benchmark::State& state) {

@@ -4,11 +4,8 @@
 // file either loads or is refused with odibr::Error; every loaded depth is 0 (invalid, and
 // counted) or a valid depth.
 
-#include <unistd.h>
-
 #include <algorithm>
 #include <cstdint>
-#include <cstdio>
 #include <cstdlib>
 #include <filesystem>
 #include <string>
@@ -16,6 +13,7 @@
 #include "odibr/error.h"
 #include "odibr/image_io.h"
 #include "odibr/lightfield.h"
+#include "scratch_file.h"
 
 namespace fs = std::filesystem;
 
@@ -25,24 +23,6 @@ namespace {
 constexpr std::size_t kMaxFuzzPixels = std::size_t(1) << 20;
 
 struct HeaderSeen {};
-
-// libFuzzer calls the target in one process: one scratch file serves every input.
-const fs::path& scratchFile() {
-    static const fs::path file = [] {
-        const fs::path f = fs::temp_directory_path() /
-                           ("odibr-fuzz-" + std::to_string(::getpid()) + ODIBR_FUZZ_EXTENSION);
-        std::atexit([] { std::remove(scratchFile().c_str()); });
-        return f;
-    }();
-    return file;
-}
-
-bool writeScratch(const std::uint8_t* data, std::size_t size) {
-    std::FILE* out = std::fopen(scratchFile().c_str(), "wb");
-    if (!out) return false;
-    const bool written = std::fwrite(data, 1, size, out) == size;
-    return std::fclose(out) == 0 && written;
-}
 
 // The camera a file's header fits. The input's size picks the variant of the depth code
 // (linear or inverse quantization, perspective or equirectangular), so that mutations try all.
@@ -70,8 +50,8 @@ odibr::CameraEntry cameraFor(const odibr::ImageHeader& header, std::size_t varia
 }  // namespace
 
 extern "C" int LLVMFuzzerTestOneInput(const std::uint8_t* data, std::size_t size) {
-    if (!writeScratch(data, size)) std::abort();
-    const fs::path& file = scratchFile();
+    const fs::path& file = odibr::fuzz::scratchFile(ODIBR_FUZZ_EXTENSION);
+    if (!odibr::fuzz::writeScratch(file, data, size)) std::abort();
     odibr::ImageHeader header;
     try {
         (void)odibr::readImageFile(file, "depth", [&](const odibr::ImageHeader& h) {

@@ -2,11 +2,8 @@
 // chroma), the rest is the file. A file either reads, frame by frame, or is refused with
 // odibr::Error; every frame read converts to colour, and to depth that is 0 (invalid) or valid.
 
-#include <unistd.h>
-
 #include <algorithm>
 #include <cstdint>
-#include <cstdio>
 #include <cstdlib>
 #include <filesystem>
 #include <string>
@@ -14,6 +11,7 @@
 #include "odibr/error.h"
 #include "odibr/lightfield.h"
 #include "odibr/yuv.h"
+#include "scratch_file.h"
 
 namespace fs = std::filesystem;
 
@@ -22,23 +20,6 @@ namespace {
 constexpr std::size_t kFormatBytes = 3;
 // Reading more frames of one input proves nothing the first few do not.
 constexpr std::size_t kMaxFramesRead = 4;
-
-const fs::path& scratchFile() {
-    static const fs::path file = [] {
-        const fs::path f =
-            fs::temp_directory_path() / ("odibr-fuzz-" + std::to_string(::getpid()) + ".yuv");
-        std::atexit([] { std::remove(scratchFile().c_str()); });
-        return f;
-    }();
-    return file;
-}
-
-bool writeScratch(const std::uint8_t* data, std::size_t size) {
-    std::FILE* out = std::fopen(scratchFile().c_str(), "wb");
-    if (!out) return false;
-    const bool written = size == 0 || std::fwrite(data, 1, size, out) == size;
-    return std::fclose(out) == 0 && written;
-}
 
 // Small sizes (1 to 32 pixels, odd ones included) keep the fuzzer fast and test the rounding
 // of the chroma planes.
@@ -56,8 +37,8 @@ odibr::YuvFormat formatOf(const std::uint8_t* bytes) {
 extern "C" int LLVMFuzzerTestOneInput(const std::uint8_t* data, std::size_t size) {
     if (size < kFormatBytes) return 0;
     const odibr::YuvFormat format = formatOf(data);
-    if (!writeScratch(data + kFormatBytes, size - kFormatBytes)) std::abort();
-    const fs::path& file = scratchFile();
+    const fs::path& file = odibr::fuzz::scratchFile(".yuv");
+    if (!odibr::fuzz::writeScratch(file, data + kFormatBytes, size - kFormatBytes)) std::abort();
     std::size_t frames = 0;
     try {
         frames = odibr::yuvFrameCount(file, format);

@@ -51,21 +51,11 @@ std::size_t doneCount(const fs::path& manifest) {
 class Extend : public ::testing::Test {
   protected:
     // One uninterrupted run that every other run is compared with.
-    static void SetUpTestSuite() {
-        s_reference = new test::ScratchDir("extend-reference");
-        const auto r = test::runOdibr(extendArgs(s_reference->path()));
-        ASSERT_EQ(r.exit_code, 0) << r.err;
+    static const fs::path& reference() {
+        return test::outputOnce("extend-reference",
+                                [](const fs::path& out) { return extendArgs(out); });
     }
-    static void TearDownTestSuite() {
-        delete s_reference;
-        s_reference = nullptr;
-    }
-    static const fs::path& reference() { return s_reference->path(); }
-
-  private:
-    static test::ScratchDir* s_reference;
 };
-test::ScratchDir* Extend::s_reference = nullptr;
 
 TEST_F(Extend, WritesALightFieldOdibrReadsBack) {
     const LightField lf = loadLightField(reference());

@@ -45,21 +45,11 @@ std::size_t partsIn(const fs::path& dir) {
 class RenderJobTest : public ::testing::Test {
   protected:
     // One render by one process that every run in parts is compared with.
-    static void SetUpTestSuite() {
-        s_reference = new test::ScratchDir("render-reference");
-        const auto r = test::runOdibr(renderArgs(s_reference->path()));
-        ASSERT_EQ(r.exit_code, 0) << r.err;
+    static const fs::path& reference() {
+        return test::outputOnce("render-reference",
+                                [](const fs::path& out) { return renderArgs(out); });
     }
-    static void TearDownTestSuite() {
-        delete s_reference;
-        s_reference = nullptr;
-    }
-    static const fs::path& reference() { return s_reference->path(); }
-
-  private:
-    static test::ScratchDir* s_reference;
 };
-test::ScratchDir* RenderJobTest::s_reference = nullptr;
 
 TEST_F(RenderJobTest, ShardsMergedEqualOneProcess) {
     const test::ScratchDir dir("render-shards");

@@ -11,6 +11,8 @@
 #include <chrono>
 #include <cstdio>
 #include <fstream>
+#include <map>
+#include <memory>
 #include <sstream>
 #include <thread>
 
@@ -45,6 +47,18 @@ CliResult runOdibr(const std::string& arguments) {
         std::string(ODIBR_BINARY) + " " + arguments + " >" + out.string() + " 2>" + err.string();
     const int status = std::system(command.c_str());
     return {WIFEXITED(status) ? WEXITSTATUS(status) : -1, readText(out), readText(err)};
+}
+
+const fs::path& outputOnce(const std::string& label,
+                           const std::function<std::string(const fs::path&)>& arguments) {
+    static std::map<std::string, std::unique_ptr<ScratchDir>> runs;
+    auto& dir = runs[label];
+    if (!dir) {
+        dir = std::make_unique<ScratchDir>(label);
+        const CliResult r = runOdibr(arguments(dir->path()));
+        EXPECT_EQ(r.exit_code, 0) << r.err;
+    }
+    return dir->path();
 }
 
 bool killOdibrWhen(const std::vector<std::string>& arguments, const std::function<bool()>& ready,

@@ -42,6 +42,13 @@ struct CliResult {
 // Runs the odibr binary with the given argument string (shell syntax).
 CliResult runOdibr(const std::string& arguments);
 
+// The folder that `odibr ARGUMENTS(folder)` wrote, run once per test process and label (the
+// reference a test suite compares its other runs with); removed when the process ends. A
+// failing run fails the calling test.
+const std::filesystem::path& outputOnce(
+    const std::string& label,
+    const std::function<std::string(const std::filesystem::path&)>& arguments);
+
 // Starts the odibr binary with these arguments (no shell, output discarded) and kills it hard
 // (SIGKILL) as soon as `ready()` holds, or after `seconds`. Returns true when it was killed
 // while still running, false when it had ended by itself first.

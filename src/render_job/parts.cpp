@@ -14,6 +14,15 @@ namespace {
 
 constexpr int kChannels = 6;  // R, G, B, depth, weight, hole; then the flag, when there is one
 
+// Pixel `from` of one film into pixel `to` of another.
+void copyPixel(const Film& source, std::size_t from, Film& target, std::size_t to) {
+    for (int k = 0; k < 3; ++k) target.rgb.pixels[3 * to + k] = source.rgb.pixels[3 * from + k];
+    target.depth.pixels[to] = source.depth.pixels[from];
+    target.weight.pixels[to] = source.weight.pixels[from];
+    target.holes[to] = source.holes[from];
+    if (!source.flag.empty()) target.flag.pixels[to] = source.flag.pixels[from];
+}
+
 }  // namespace
 
 Film cropFilm(const Film& film, const PixelRect& rect) {
@@ -21,13 +30,8 @@ Film cropFilm(const Film& film, const PixelRect& rect) {
     if (!film.flag.empty()) tile.flag = Image(rect.width(), rect.height(), 1);
     for (int y = 0; y < rect.height(); ++y) {
         for (int x = 0; x < rect.width(); ++x) {
-            const std::size_t from = std::size_t(y + rect.y0) * film.width() + (x + rect.x0);
-            const std::size_t to = std::size_t(y) * rect.width() + x;
-            for (int k = 0; k < 3; ++k) tile.rgb.pixels[3 * to + k] = film.rgb.pixels[3 * from + k];
-            tile.depth.pixels[to] = film.depth.pixels[from];
-            tile.weight.pixels[to] = film.weight.pixels[from];
-            tile.holes[to] = film.holes[from];
-            if (!film.flag.empty()) tile.flag.pixels[to] = film.flag.pixels[from];
+            copyPixel(film, std::size_t(y + rect.y0) * film.width() + (x + rect.x0), tile,
+                      std::size_t(y) * rect.width() + x);
         }
     }
     return tile;
@@ -37,13 +41,8 @@ void pasteFilm(Film& film, const Film& tile, const PixelRect& rect) {
     if (!tile.flag.empty() && film.flag.empty()) film.flag = Image(film.width(), film.height(), 1);
     for (int y = 0; y < rect.height(); ++y) {
         for (int x = 0; x < rect.width(); ++x) {
-            const std::size_t to = std::size_t(y + rect.y0) * film.width() + (x + rect.x0);
-            const std::size_t from = std::size_t(y) * rect.width() + x;
-            for (int k = 0; k < 3; ++k) film.rgb.pixels[3 * to + k] = tile.rgb.pixels[3 * from + k];
-            film.depth.pixels[to] = tile.depth.pixels[from];
-            film.weight.pixels[to] = tile.weight.pixels[from];
-            film.holes[to] = tile.holes[from];
-            if (!tile.flag.empty()) film.flag.pixels[to] = tile.flag.pixels[from];
+            copyPixel(tile, std::size_t(y) * rect.width() + x, film,
+                      std::size_t(y + rect.y0) * film.width() + (x + rect.x0));
         }
     }
 }

@@ -2,7 +2,12 @@
 // Exit codes: 0 success, 2 bad input (odibr::Error, bad options), 1 internal failure,
 // 128 + the signal's number when stopped by SIGINT (130) or SIGTERM (143).
 
+#if __has_include(<malloc.h>)
+#include <malloc.h>
+#endif
+
 #include <iostream>
+#include <limits>
 #include <string>
 #include <vector>
 
@@ -28,9 +33,21 @@ std::string oneLine(const std::string& message) {
     return line;
 }
 
+// A renderer allocates the same large buffers (films, surfels, decoded frames) for every view
+// and frame. glibc serves large blocks from fresh mapped pages and returns them on free, so
+// every frame paid again for page faults and the kernel's zeroing (measured: 18 % of a
+// 1080p video frame). Kept in the heap, the next frame's buffers reuse them.
+void keepFreedMemoryForReuse() {
+#ifdef M_MMAP_MAX
+    mallopt(M_MMAP_MAX, 0);
+    mallopt(M_TRIM_THRESHOLD, std::numeric_limits<int>::max());
+#endif
+}
+
 }  // namespace
 
 int main(int argc, char** argv) {
+    keepFreedMemoryForReuse();
     CLI::App app{"odibr: offline depth-image-based rendering of light fields"};
     app.require_subcommand(1);
     const std::vector<odibr::cli::Subcommand> subcommands = {

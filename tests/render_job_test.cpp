@@ -137,7 +137,7 @@ TEST_F(RenderJobTest, BadInputIsRefusedAndChangesNothing) {
 
     const auto other = test::runOdibr(renderArgs(dir.path(), "--tiles 2x1 --shard 2/2"));
     EXPECT_EQ(other.exit_code, 2);
-    EXPECT_NE(other.err.find("render-job.json: tiles = [2,2]"), std::string::npos) << other.err;
+    EXPECT_NE(other.err.find("render-job.json: --tiles = [2,2]"), std::string::npos) << other.err;
 
     for (const std::string& bad : {std::string("--tiles 0x2"), std::string("--tiles 2by2"),
                                    std::string("--shard 4/3"), std::string("--tiles 257x1")}) {

@@ -94,6 +94,8 @@ std::string flagOf(const std::string& field) {
         {"max_memory_bytes", "--max-memory"},
         {"out", "--out"},
         {"k", "--k"},
+        {"tiles", "--tiles"},
+        {"disk_pattern", "--debug disk-pattern"},
     };
     const auto it = flags.find(field);
     return it == flags.end() ? field : it->second;

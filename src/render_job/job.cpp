@@ -132,8 +132,8 @@ PlannedRenderJob planRenderJob(const RenderJob& request, const RenderOptions& op
     validate(options);
     const FolderRender& folder = request.folder;
     if (folder.disk_pattern) {
-        throw Error("", "--debug", "disk-pattern",
-                    "not written by a render in parts (--shard, --tiles, mpirun)");
+        throw Error("", "disk_pattern", "on",
+                    "not written by a render in parts (shards, tiles, MPI ranks)");
     }
     if (folder.views.empty()) throw Error("", "views", "", "no views to render");
     PlannedRenderJob job;

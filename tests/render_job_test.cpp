@@ -152,6 +152,32 @@ TEST_F(RenderJobTest, BadInputIsRefusedAndChangesNothing) {
     EXPECT_FALSE(fs::exists(dir / "cameras.json"));
 }
 
+// A part that is not what its tile needs stops the merge before any view is written; removed
+// and rendered again, the job merges to the single process's bytes.
+TEST_F(RenderJobTest, AForeignPartStopsTheMergeBeforeAnyView) {
+    const test::ScratchDir dir("render-foreign-part");
+    for (const char* shard : {"1/2", "2/2"}) {
+        ASSERT_EQ(
+            test::runOdibr(renderArgs(dir.path(), std::string("--tiles 3x3 --shard ") + shard))
+                .exit_code,
+            0);
+    }
+    // Tile r0c0 is 85 × 85 pixels, r2c2 86 × 86.
+    const fs::path parts = dir / "parts";
+    fs::copy_file(parts / "C1_yawm20_pitch15_r0c0.exr", parts / "C1_yawm20_pitch15_r2c2.exr",
+                  fs::copy_options::overwrite_existing);
+    const auto merge = test::runOdibr("render --merge --out " + dir.path().string());
+    EXPECT_EQ(merge.exit_code, 2);
+    EXPECT_NE(merge.err.find("C1_yawm20_pitch15_r2c2.exr"), std::string::npos) << merge.err;
+    EXPECT_NE(merge.err.find("85x85"), std::string::npos) << merge.err;
+    EXPECT_EQ(test::filesIn(dir.path()).size(), 1u) << "only the job file";
+
+    fs::remove(parts / "C1_yawm20_pitch15_r2c2.exr");
+    ASSERT_EQ(test::runOdibr(renderArgs(dir.path(), "--tiles 3x3 --shard 2/2")).exit_code, 0);
+    ASSERT_EQ(test::runOdibr("render --merge --out " + dir.path().string()).exit_code, 0);
+    test::expectSameFiles(outputOf(reference()), outputOf(dir.path()));
+}
+
 // Frames of a video light field with moving views and a parallax layer, written as YUV: the
 // parts of two shards, each view cut in six tiles, merge into the single process's files.
 TEST(RenderJobVideo, TiledShardsOfAMovingVideoEqualOneProcess) {

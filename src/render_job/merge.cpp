@@ -15,13 +15,21 @@ namespace fs = std::filesystem;
 
 namespace {
 
-// The part files of the job that are not there: how many, and the first.
+// Every part of the job is there and of its tile's size (by its header), before any view is
+// written; else how many are missing and the first.
 void requireEveryPart(const PlannedRenderJob& job, const fs::path& dir) {
     std::size_t missing = 0;
     std::string first;
     for (std::size_t i = 0; i < job.partCount(); ++i) {
-        if (fs::exists(job.partFile(dir, i))) continue;
-        if (missing++ == 0) first = job.partName(i);
+        const fs::path file = job.partFile(dir, i);
+        if (!fs::exists(file)) {
+            if (missing++ == 0) first = job.partName(i);
+            continue;
+        }
+        const PartId id = job.part(i);
+        const Camera& view = job.views[id.view].camera;
+        const PixelRect rect = tileRect(job.tiles, view.width, view.height, id.tile);
+        checkPart(file, rect.width(), rect.height());
     }
     if (missing > 0) {
         throw Error((dir / kPartsFolder).string(), "parts", first,

@@ -61,18 +61,40 @@ void writePart(const fs::path& file, const Film& tile) {
     writeImageFile(file, packed, SampleType::Float);
 }
 
+namespace {
+
+void requirePartHeader(const fs::path& file, const ImageHeader& header, int width, int height) {
+    if (header.is_float && header.width == width && header.height == height &&
+        (header.channels == kChannels || header.channels == kChannels + 1)) {
+        return;
+    }
+    throw Error(file.string(), "",
+                std::to_string(header.width) + "x" + std::to_string(header.height) + ", " +
+                    std::to_string(header.channels) + " channels",
+                "not a part of this job (expected " + std::to_string(width) + "x" +
+                    std::to_string(height) + " float); remove it to render it again");
+}
+
+struct HeaderChecked {};
+
+}  // namespace
+
+void checkPart(const fs::path& file, int width, int height) {
+    try {
+        (void)readImageFile(file, "render part", [&](const ImageHeader& header) {
+            requirePartHeader(file, header, width, height);
+            throw HeaderChecked{};  // the pixels are not needed
+        });
+    } catch (const HeaderChecked&) {
+    }
+}
+
 Film readPart(const fs::path& file, int width, int height) {
-    const StoredImage stored = readImageFile(file, "render part");
+    const StoredImage stored = readImageFile(file, "render part", [&](const ImageHeader& header) {
+        requirePartHeader(file, header, width, height);
+    });
     const Image& packed = stored.image;
     const int channels = packed.channels;
-    if (!stored.is_float || packed.width != width || packed.height != height ||
-        (channels != kChannels && channels != kChannels + 1)) {
-        throw Error(file.string(), "",
-                    std::to_string(packed.width) + "x" + std::to_string(packed.height) + ", " +
-                        std::to_string(channels) + " channels",
-                    "not a part of this job (expected " + std::to_string(width) + "x" +
-                        std::to_string(height) + " float); remove it to render it again");
-    }
     Film tile(width, height);
     if (channels > kChannels) tile.flag = Image(width, height, 1);
     for (std::size_t p = 0; p < tile.holes.size(); ++p) {

@@ -20,6 +20,8 @@ void pasteFilm(Film& film, const Film& tile, const PixelRect& rect);
 void writePart(const std::filesystem::path& file, const Film& tile);
 // Throws odibr::Error naming the file when it is not a part of that size.
 [[nodiscard]] Film readPart(const std::filesystem::path& file, int width, int height);
+// The same check from the file's header alone, without decoding its pixels.
+void checkPart(const std::filesystem::path& file, int width, int height);
 
 // Removes what a killed process left in `folder` while writing these parts (named without
 // extension): the temporaries of their atomic writes. No other process writes them.

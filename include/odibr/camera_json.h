@@ -48,6 +48,11 @@ constexpr std::uintmax_t kMaxCameraFileBytes = std::uintmax_t(256) << 20;
 [[nodiscard]] CameraList readCameraList(const std::filesystem::path& file);
 // The cameras of entries, in order.
 [[nodiscard]] std::vector<Camera> camerasOf(const std::vector<CameraEntry>& entries);
+// The entries named in `names` (all of them when `names` is empty), in the entries' order;
+// `unknown` receives the first name no entry has, or stays empty.
+[[nodiscard]] std::vector<CameraEntry> camerasNamed(std::vector<CameraEntry> entries,
+                                                    const std::vector<std::string>& names,
+                                                    std::string& unknown);
 [[nodiscard]] CameraList parseCameraList(const std::string& text, const std::string& file);
 void writeCameraList(const std::filesystem::path& file, const CameraList& list);
 [[nodiscard]] std::string cameraListText(const CameraList& list);

@@ -27,32 +27,11 @@
 
 namespace odibr {
 
-// How each view is cut: rows × columns of tiles, as even as whole pixels allow.
-struct Tiling {
-    int rows = 1, cols = 1;
-    [[nodiscard]] bool whole() const { return rows == 1 && cols == 1; }
-    [[nodiscard]] int count() const { return rows * cols; }
-};
-// "RxC" (1 to 64 each); "" is 1x1.
-[[nodiscard]] Tiling parseTiling(const std::string& text, const std::string& field = "--tiles");
-
-// Pixels [x0, x1) × [y0, y1).
-struct PixelRect {
-    int x0 = 0, y0 = 0, x1 = 0, y1 = 0;
-    [[nodiscard]] int width() const { return x1 - x0; }
-    [[nodiscard]] int height() const { return y1 - y0; }
-};
-// Tile `tile` (row-major) of a width × height view; refuses a tiling with more rows or columns
-// than the view has pixels.
-[[nodiscard]] PixelRect tileRect(const Tiling& tiling, int width, int height, int tile);
-
 struct RenderJob {
     FolderRender folder;  // its on_setup, on_view and on_frame are not called
     Tiling tiles;
     Shard shard;
-    // After each part this process rendered (under MPI: rank 0, for every rank's part): the
-    // part's name and how many parts of this run's share are done.
-    std::function<void(const std::string& part, std::size_t done, std::size_t share)> on_part;
+    bool quiet = false;  // no progress line (parts done, parts per minute, time left)
 };
 
 struct RenderJobSummary {

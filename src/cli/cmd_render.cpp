@@ -4,7 +4,6 @@
 #include <chrono>
 #include <cstdio>
 #include <memory>
-#include <set>
 
 #include "commands.h"
 #include "odibr/error.h"
@@ -47,13 +46,9 @@ bool parseDebug(const std::string& text) {
 
 std::vector<CameraEntry> selectViews(const std::string& file, CameraList list,
                                      const std::vector<std::string>& only) {
-    if (only.empty()) return list.cameras;
-    std::vector<CameraEntry> kept;
-    std::set<std::string> wanted(only.begin(), only.end());
-    for (auto& entry : list.cameras) {
-        if (wanted.erase(entry.camera.name)) kept.push_back(std::move(entry));
-    }
-    if (!wanted.empty()) throw Error(file, "--only", *wanted.begin(), "no view of that name");
+    std::string unknown;
+    std::vector<CameraEntry> kept = camerasNamed(std::move(list.cameras), only, unknown);
+    if (!unknown.empty()) throw Error(file, "--only", unknown, "no view of that name");
     return kept;
 }
 
@@ -69,14 +64,6 @@ int runParts(const RenderArgs& args, FolderRender request, const RenderOptions& 
     job.folder = std::move(request);
     job.tiles = parseTiling(args.tiles);
     job.shard = parseShard(args.shard);
-    const auto started = std::chrono::steady_clock::now();
-    job.on_part = [&](const std::string& part, std::size_t done, std::size_t share) {
-        const double elapsed =
-            std::chrono::duration<double>(std::chrono::steady_clock::now() - started).count();
-        std::printf("part %zu/%zu %s: %.1f parts/min, ETA %.0f s\n", done, share, part.c_str(),
-                    60.0 * double(done) / elapsed, elapsed / double(done) * double(share - done));
-        std::fflush(stdout);
-    };
     const RenderJobSummary s = runRenderJob(job, options);
     if (!s.report) return 0;
     std::printf(

@@ -24,7 +24,7 @@ std::string firstDifference(const json& a, const json& b, const std::string& pat
         std::vector<std::string> keys;
         for (const auto& item : a.items()) keys.push_back(item.key());
         std::stable_partition(keys.begin(), keys.end(),
-                              [](const std::string& k) { return k != "cameras" && k != "views"; });
+                              [](const std::string& k) { return k != "cameras"; });
         for (const std::string& key : keys) {
             const json& value = a.at(key);
             const std::string where = path.empty() ? key : path + "." + key;
@@ -69,6 +69,12 @@ std::string fnv1a(const std::string& text) {
     char out[17];
     std::snprintf(out, sizeof out, "%016" PRIx64, hash);
     return out;
+}
+
+nlohmann::json inputRecord(const CameraList& inputs) {
+    return {{"content_name", inputs.content_name},
+            {"cameras", inputs.cameras.size()},
+            {"fingerprint", fnv1a(cameraListText(inputs))}};
 }
 
 void claimJobFile(const fs::path& file, const json& definition, const JobKind& kind) {

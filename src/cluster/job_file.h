@@ -7,10 +7,16 @@
 #include <nlohmann/json.hpp>
 #include <string>
 
+#include "odibr/camera_json.h"
+
 namespace odibr {
 
 // 16 hex digits of the 64-bit FNV-1a hash of `text`.
 [[nodiscard]] std::string fnv1a(const std::string& text);
+
+// A job's record of its inputs: their content name, camera count and a fingerprint of their
+// camera list, so that a rerun on other inputs is refused.
+[[nodiscard]] nlohmann::json inputRecord(const CameraList& inputs);
 
 // What kind of job a file holds: its "format" value and, for messages, the command that runs
 // it ("extend") and what the job is called ("extension job").

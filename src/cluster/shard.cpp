@@ -62,6 +62,30 @@ ShardRange shardRange(const Shard& shard, std::size_t items) {
     return {boundary(shard.index - 1), boundary(shard.index)};
 }
 
+Tiling parseTiling(const std::string& text, const std::string& field) {
+    if (text.empty()) return {};
+    Tiling t;
+    const auto x = text.find('x');
+    if (x == std::string::npos || !readInt(text.substr(0, x), t.rows) ||
+        !readInt(text.substr(x + 1), t.cols) || t.rows < 1 || t.cols < 1 || t.rows > 64 ||
+        t.cols > 64) {
+        throw Error("", field, text, "expected RxC, rows and columns of tiles from 1 to 64");
+    }
+    return t;
+}
+
+PixelRect tileRect(const Tiling& tiling, int width, int height, int tile) {
+    if (tiling.rows > height || tiling.cols > width) {
+        throw Error("", "tiles", std::to_string(tiling.rows) + "x" + std::to_string(tiling.cols),
+                    "more tiles than the " + std::to_string(width) + "x" + std::to_string(height) +
+                        " view has pixels");
+    }
+    const int r = tile / tiling.cols, c = tile % tiling.cols;
+    const auto cut = [](int size, int parts, int i) { return int(std::int64_t(size) * i / parts); };
+    return {cut(width, tiling.cols, c), cut(height, tiling.rows, r), cut(width, tiling.cols, c + 1),
+            cut(height, tiling.rows, r + 1)};
+}
+
 int launchedRanks() {
     for (const char* name : {"OMPI_COMM_WORLD_SIZE", "PMI_SIZE", "PMIX_SIZE"}) {
         if (const char* value = std::getenv(name)) return std::max(1, std::atoi(value));

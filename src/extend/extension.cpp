@@ -3,11 +3,11 @@
 #include <chrono>
 
 #include "cluster/mpi_share.h"
+#include "cluster/progress.h"
 #include "extension_run.h"
 #include "manifest.h"
 #include "odibr/error.h"
 #include "odibr/interrupt.h"
-#include "progress.h"
 
 namespace odibr {
 
@@ -28,13 +28,14 @@ ExtendSummary runHere(const ExtendOptions& options, std::shared_ptr<const LightF
     const std::unique_ptr<Renderer> renderer =
         makeRenderer(std::move(inputs), renderOptionsOf(options, run.job), {});
     renderer->prepare(pendingCameras(run));
-    Progress progress(run.range.last - run.range.first, run.skipped, !options.quiet);
+    Progress progress("extend", "views", run.range.last - run.range.first, run.skipped,
+                      !options.quiet);
     for (const std::size_t index : run.pending) {
         // The manifest lists every view finished so far: a rerun resumes from it.
         throwIfInterrupted();
         renderAndWrite(*renderer, run.job, index, options.out);
         manifest.record(run.job.cameras[index].camera.name);
-        progress.viewDone();
+        progress.itemDone();
     }
     progress.finish();
     ExtendSummary summary;

@@ -55,9 +55,7 @@ ExtendJob planJob(const ExtendOptions& options, const LightField& inputs) {
 
     json& d = job.definition;
     d["format"] = kExtendJob.format;
-    d["input"] = {{"content_name", inputs.content_name},
-                  {"cameras", inputs.views.size()},
-                  {"fingerprint", fnv1a(cameraListText(input_list))}};
+    d["input"] = inputRecord(input_list);
     d["volume"] = {{"shape", volumeSpecText(volume)}, {"centre", vec(volume.centre)}};
     d["covering"] = {{"lattice", latticeName(options.covering.lattice)},
                      {"max_dist", options.covering.max_dist},

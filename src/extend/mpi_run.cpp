@@ -11,8 +11,8 @@
 #include <memory>
 
 #include "cluster/mpi_share.h"
+#include "cluster/progress.h"
 #include "manifest.h"
-#include "progress.h"
 
 namespace odibr {
 
@@ -67,10 +67,11 @@ ExtendSummary runWithMpi(const ExtendOptions& options) {
             announce(options, run);
             renderer->prepare(pendingCameras(run));
             Manifest manifest(options.out, run.job.fingerprint, options.shard);
-            Progress progress(run.range.last - run.range.first, run.skipped, !options.quiet);
+            Progress progress("extend", "views", run.range.last - run.range.first, run.skipped,
+                              !options.quiet);
             summary.per_rank = shareOverRanks(mpi, run.pending, render, [&](std::size_t i, int) {
                 manifest.record(run.job.cameras[i].camera.name);
-                progress.viewDone();
+                progress.itemDone();
             });
             progress.finish();
             summary.cameras = run.job.cameras.size();

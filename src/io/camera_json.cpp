@@ -381,6 +381,19 @@ std::vector<Camera> camerasOf(const std::vector<CameraEntry>& entries) {
     return cameras;
 }
 
+std::vector<CameraEntry> camerasNamed(std::vector<CameraEntry> entries,
+                                      const std::vector<std::string>& names, std::string& unknown) {
+    unknown.clear();
+    if (names.empty()) return entries;
+    std::set<std::string> wanted(names.begin(), names.end());
+    std::vector<CameraEntry> kept;
+    for (CameraEntry& entry : entries) {
+        if (wanted.erase(entry.camera.name)) kept.push_back(std::move(entry));
+    }
+    if (!wanted.empty()) unknown = *wanted.begin();
+    return kept;
+}
+
 CameraList readCameraList(const fs::path& file) {
     std::error_code ec;
     if (!fs::is_regular_file(file, ec)) {

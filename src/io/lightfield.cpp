@@ -6,7 +6,6 @@
 #include <cmath>
 #include <exception>
 #include <limits>
-#include <set>
 
 #include "odibr/error.h"
 #include "odibr/image_io.h"
@@ -249,16 +248,10 @@ CameraList readLightFieldCameras(const fs::path& dir_or_file,
                                  const std::vector<std::string>& only) {
     const fs::path camera_file = cameraFileOf(dir_or_file);
     CameraList list = readCameraList(camera_file);
-    if (!only.empty()) {
-        std::set<std::string> wanted(only.begin(), only.end());
-        std::vector<CameraEntry> kept;
-        for (auto& e : list.cameras) {
-            if (wanted.erase(e.camera.name)) kept.push_back(std::move(e));
-        }
-        if (!wanted.empty()) {
-            throw Error(camera_file.string(), "camera", *wanted.begin(), "no camera of that name");
-        }
-        list.cameras = std::move(kept);
+    std::string unknown;
+    list.cameras = camerasNamed(std::move(list.cameras), only, unknown);
+    if (!unknown.empty()) {
+        throw Error(camera_file.string(), "camera", unknown, "no camera of that name");
     }
     return list;
 }

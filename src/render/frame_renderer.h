@@ -1,6 +1,8 @@
 #pragma once
-// The renderer of one frame of a render, as every way of running one makes it (one process,
-// or the parts of a cluster job), so that they render the same pixels.
+// The renderer of one frame of a render, and its thread limit, as every way of running one
+// makes them (one process, or the parts of a cluster job), so that they render the same pixels.
+
+#include <tbb/global_control.h>
 
 #include <memory>
 #include <vector>
@@ -8,6 +10,9 @@
 #include "odibr/render.h"
 
 namespace odibr {
+
+// A limit on TBB's workers while it lives (RenderOptions::threads); none for 0.
+[[nodiscard]] std::unique_ptr<tbb::global_control> threadLimit(int threads);
 
 struct FrameRenderer {
     std::unique_ptr<Renderer> renderer;  // not prepared yet

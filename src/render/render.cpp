@@ -40,13 +40,6 @@ double secondsSince(std::chrono::steady_clock::time_point start) {
     return std::chrono::duration<double>(std::chrono::steady_clock::now() - start).count();
 }
 
-// A limit on TBB's workers while it lives; none for 0.
-std::unique_ptr<tbb::global_control> threadLimit(int threads) {
-    if (threads <= 0) return nullptr;
-    return std::make_unique<tbb::global_control>(tbb::global_control::max_allowed_parallelism,
-                                                 std::size_t(threads));
-}
-
 nlohmann::json reportObject(const RenderReport& report);
 
 double flaggedFraction(const Film& film) {
@@ -179,6 +172,12 @@ std::unique_ptr<Renderer> makeRenderer(std::shared_ptr<const LightField> light_f
     auto parallax = std::make_shared<const LightField>(parallaxLightField(*light_field, layers));
     return std::make_unique<LayeredRenderer>(plainRenderer(std::move(geometric), options, radius),
                                              plainRenderer(std::move(parallax), options, radius));
+}
+
+std::unique_ptr<tbb::global_control> threadLimit(int threads) {
+    if (threads <= 0) return nullptr;
+    return std::make_unique<tbb::global_control>(tbb::global_control::max_allowed_parallelism,
+                                                 std::size_t(threads));
 }
 
 FrameRenderer frameRenderer(RenderReport& report, std::shared_ptr<const LightField> light_field,

@@ -1,7 +1,5 @@
 #include "job.h"
 
-#include <charconv>
-
 #include "cluster/job_file.h"
 #include "odibr/error.h"
 #include "odibr/lightfield.h"
@@ -15,11 +13,6 @@ using nlohmann::json;
 namespace {
 
 const JobKind kRenderJob = {"odibr render job 1", "render", "render job"};
-
-bool readInt(const std::string& text, int& value) {
-    const auto [end, ec] = std::from_chars(text.data(), text.data() + text.size(), value);
-    return !text.empty() && ec == std::errc() && end == text.data() + text.size();
-}
 
 std::string listJson(const std::vector<CameraEntry>& cameras, const std::string& content_name) {
     CameraList list;
@@ -67,30 +60,6 @@ json renderSettings(const RenderOptions& o) {
 }
 
 }  // namespace
-
-Tiling parseTiling(const std::string& text, const std::string& field) {
-    if (text.empty()) return {};
-    Tiling t;
-    const auto x = text.find('x');
-    if (x == std::string::npos || !readInt(text.substr(0, x), t.rows) ||
-        !readInt(text.substr(x + 1), t.cols) || t.rows < 1 || t.cols < 1 || t.rows > 64 ||
-        t.cols > 64) {
-        throw Error("", field, text, "expected RxC, rows and columns of tiles from 1 to 64");
-    }
-    return t;
-}
-
-PixelRect tileRect(const Tiling& tiling, int width, int height, int tile) {
-    if (tiling.rows > height || tiling.cols > width) {
-        throw Error("", "tiles", std::to_string(tiling.rows) + "x" + std::to_string(tiling.cols),
-                    "more tiles than the " + std::to_string(width) + "x" + std::to_string(height) +
-                        " view has pixels");
-    }
-    const int r = tile / tiling.cols, c = tile % tiling.cols;
-    const auto cut = [](int size, int parts, int i) { return int(std::int64_t(size) * i / parts); };
-    return {cut(width, tiling.cols, c), cut(height, tiling.rows, r), cut(width, tiling.cols, c + 1),
-            cut(height, tiling.rows, r + 1)};
-}
 
 std::size_t PlannedRenderJob::partCount() const {
     return frameCount() * views.size() * std::size_t(tiles.count());
@@ -160,16 +129,14 @@ PlannedRenderJob planRenderJob(const RenderJob& request, const RenderOptions& op
 
     json& d = job.definition;
     d["format"] = kRenderJob.format;
-    d["input"] = {{"content_name", inputs.content_name},
-                  {"cameras", inputs.cameras.size()},
-                  {"fingerprint", fnv1a(cameraListText(inputs))}};
+    d["input"] = inputRecord(inputs);
     d["frames"] = {{"start", job.frames.start}, {"count", job.frames.count}};
     d["tiles"] = {job.tiles.rows, job.tiles.cols};
     d["poses"] = posesJson(job.poses);
     d["render"] = renderSettings(options);
     d["output"] = {{"yuv", job.layout.yuv},
                    {"like", json::parse(listJson({job.layout.yuv_like}, inputs.content_name))}};
-    d["views"] = json::parse(listJson(job.views, ""));
+    // The views as the output's cameras.json names them; a merge reads them back from it.
     job.cameras_json = cameraListText(outputCameraList(job.views, job.layout));
     d["output"]["cameras_json"] = job.cameras_json;
     return job;
@@ -185,7 +152,6 @@ PlannedRenderJob readRenderJob(const fs::path& dir) {
     job.definition = readJobFile(file, kRenderJob);
     const json& d = job.definition;
     try {
-        job.views = parseCameraList(d.at("views").dump(), file.string()).cameras;
         job.frames.start = d.at("frames").at("start").get<std::size_t>();
         job.frames.count = d.at("frames").at("count").get<std::size_t>();
         job.tiles.rows = d.at("tiles").at(0).get<int>();
@@ -199,6 +165,7 @@ PlannedRenderJob readRenderJob(const fs::path& dir) {
         if (!like.cameras.empty()) job.layout.yuv_like = like.cameras.front();
         job.layout.content_name = like.content_name;
         job.cameras_json = d.at("output").at("cameras_json").get<std::string>();
+        job.views = parseCameraList(job.cameras_json, file.string()).cameras;
     } catch (const json::exception& e) {
         throw Error(file.string(), "", "",
                     std::string("not a job file of odibr render: ") + e.what());

@@ -1,7 +1,5 @@
 // Running a render job: in one process, as a shard, or across MPI ranks.
 
-#include <tbb/global_control.h>
-
 #include <chrono>
 #include <exception>
 #include <memory>
@@ -9,6 +7,7 @@
 #include <set>
 
 #include "cluster/mpi_share.h"
+#include "cluster/progress.h"
 #include "job.h"
 #include "odibr/error.h"
 #include "odibr/interrupt.h"
@@ -130,12 +129,6 @@ Prepared prepareFolder(const PlannedRenderJob& job, const fs::path& dir, const S
     return prepared;
 }
 
-std::unique_ptr<tbb::global_control> threadLimit(int threads) {
-    if (threads <= 0) return nullptr;
-    return std::make_unique<tbb::global_control>(tbb::global_control::max_allowed_parallelism,
-                                                 std::size_t(threads));
-}
-
 #ifdef ODIBR_HAVE_MPI
 
 RenderJobSummary runWithMpi(const RenderJob& request, const RenderOptions& options) {
@@ -178,13 +171,13 @@ RenderJobSummary runWithMpi(const RenderJob& request, const RenderOptions& optio
     }
     try {
         PartRenderer parts(job, request, options, {});
-        std::size_t done = 0;
+        const std::size_t share = prepared.range.last - prepared.range.first;
+        Progress progress("render", "parts", share, share - prepared.pending.size(),
+                          root && !request.quiet);
         summary.per_rank = shareOverRanks(
             mpi, prepared.pending, [&](std::size_t i) { parts.render(i); },
-            [&](std::size_t i, int) {
-                if (request.on_part)
-                    request.on_part(job.partName(i), ++done, prepared.pending.size());
-            });
+            [&](std::size_t, int) { progress.itemDone(); });
+        if (root) progress.finish();
         mpi.barrier();  // every rank's parts are written
         if (root) {
             summary.assigned = prepared.range.last - prepared.range.first;
@@ -235,13 +228,14 @@ RenderJobSummary runRenderJob(const RenderJob& request, const RenderOptions& opt
     summary.assigned = prepared.range.last - prepared.range.first;
     summary.skipped = summary.assigned - prepared.pending.size();
     PartRenderer parts(job, request, options, prepared.pending);
+    Progress progress("render", "parts", summary.assigned, summary.skipped, !request.quiet);
     for (const std::size_t i : prepared.pending) {
         throwIfInterrupted();
         parts.render(i);
         ++summary.rendered;
-        if (request.on_part)
-            request.on_part(job.partName(i), summary.rendered, prepared.pending.size());
+        progress.itemDone();
     }
+    progress.finish();
     if (request.shard.whole()) {
         (void)mergeRenderJob(dir);
         summary.merged = true;

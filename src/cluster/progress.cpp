@@ -24,8 +24,11 @@ std::string durationText(double seconds) {
 
 }  // namespace
 
-Progress::Progress(std::size_t total, std::size_t done, bool enabled)
-    : m_total(total),
+Progress::Progress(const char* job, const char* items, std::size_t total, std::size_t done,
+                   bool enabled)
+    : m_job(job),
+      m_items(items),
+      m_total(total),
       m_done(done),
       m_enabled(enabled),
       m_terminal(::isatty(STDERR_FILENO) != 0),
@@ -34,7 +37,7 @@ Progress::Progress(std::size_t total, std::size_t done, bool enabled)
     print(true);
 }
 
-void Progress::viewDone() {
+void Progress::itemDone() {
     ++m_done;
     ++m_rendered;
     print(false);
@@ -52,13 +55,13 @@ void Progress::print(bool force) {
     if (!force && !m_terminal && since_print < kLogInterval) return;
     m_last_print = now;
     const double elapsed = std::chrono::duration<double>(now - m_start).count();
-    std::string line =
-        "extend: " + std::to_string(m_done) + "/" + std::to_string(m_total) + " views";
+    std::string line = std::string(m_job) + ": " + std::to_string(m_done) + "/" +
+                       std::to_string(m_total) + " " + m_items;
     if (m_rendered > 0 && elapsed > 0) {
         const double per_minute = 60.0 * double(m_rendered) / elapsed;
         char rate[32];
         std::snprintf(rate, sizeof rate, "%.1f", per_minute);
-        line += ", " + std::string(rate) + " views/min, ETA " +
+        line += ", " + std::string(rate) + " " + m_items + "/min, ETA " +
                 durationText(double(m_total - m_done) * 60.0 / per_minute);
     }
     if (m_terminal) {

@@ -160,11 +160,13 @@ void BM_TraceOnly(benchmark::State& state) {
     cpu.stop();
     const RenderStats after = renderer.stats();
     const double rays = double(after.rays - before.rays);
-    const double queries = double(after.camera_rays - before.camera_rays);
+    const double queries = double(after.bvh_queries - before.bvh_queries);
+    const double active = double(after.camera_rays - before.camera_rays);
     perViewCounters(state);
     state.counters["queries/s"] = benchmark::Counter(queries / double(state.iterations()),
                                                      benchmark::Counter::kIsIterationInvariantRate);
-    state.counters["active/ray"] = rays > 0 ? queries / rays : 0;
+    state.counters["active/ray"] = rays > 0 ? active / rays : 0;
+    state.counters["queries/ray"] = rays > 0 ? queries / rays : 0;
 }
 BENCHMARK(BM_TraceOnly)->Unit(benchmark::kMillisecond)->UseRealTime()->MinTime(0.5);
 

@@ -42,8 +42,11 @@ void addRayJson(nlohmann::json& j, const SettingRun& run) {
     j["edge_samples"] = run.setting.edge_samples;
     j["edge_subdivision"] = run.setting.edge_subdivision;
     j["rays"] = run.rays;
+    j["exact"] = run.setting.exact;
     j["queries"] = run.queries;
     j["active_cameras_per_ray"] = run.activeCamerasPerRay();
+    j["bvh_queries_per_ray"] = run.queriesPerRay();
+    j["gathered_per_ray"] = run.gatheredPerRay();
     j["scene_builds"] = run.stats.scene_builds;
     j["surfels"] = run.stats.surfels;
     j["scene_bytes_peak"] = run.stats.scene_bytes_peak;

@@ -38,6 +38,7 @@ std::string Setting::text() const {
     if (isRay()) {
         if (edge_samples != 3) t += ":edge=" + std::to_string(edge_samples);
         if (edge_subdivision != 2) t += ":sub=" + std::to_string(edge_subdivision);
+        if (exact) t += ":exact";
     } else {
         t += std::string(":") + roundingName(rounding);
     }
@@ -69,6 +70,8 @@ Setting parseSetting(const std::string& text) {
             s.edge_samples = int(parsePositive(o.substr(5), "setting edge", text));
         } else if (o.rfind("sub=", 0) == 0) {
             s.edge_subdivision = int(parsePositive(o.substr(4), "setting sub", text));
+        } else if (o == "exact") {
+            s.exact = true;
         } else if (o.rfind("inputs=", 0) == 0) {
             s.inputs = std::size_t(parsePositive(o.substr(7), "setting inputs", text));
         } else {
@@ -96,6 +99,7 @@ RenderOptions renderOptionsOf(const Setting& setting, double radius, std::size_t
     options.blend.window.radius = radius;
     options.edge_samples_per_axis = setting.edge_samples;
     options.edge_subdivision = setting.edge_subdivision;
+    options.exact = setting.exact;
     options.rounding = setting.rounding;
     options.max_memory_bytes = max_memory_bytes;
     return options;

@@ -13,7 +13,8 @@ namespace odibr::bench {
 // Text form: METHOD[:FALLOFF[:RADIUS[:OPTION]...]] with METHOD ray or warp, FALLOFF gaussian or
 // linear, RADIUS auto, metres ("0.15") or a multiple of the rig's median camera spacing
 // ("0.75x"), and OPTIONs nearest | four | hybrid (warp rounding), edge=N (ray: N × N colour
-// rays on depth edges), sub=S (ray: the edge band as S × S sub-pixels) and inputs=N (per view, the
+// rays on depth edges), sub=S (ray: the edge band as S × S sub-pixels), exact (ray: every active
+// camera traced) and inputs=N (per view, the
 // N inputs that look most nearly its way). Defaults: gaussian, auto, hybrid, edge=3, sub=2, all
 // inputs.
 struct Setting {
@@ -24,6 +25,7 @@ struct Setting {
     Rounding rounding = Rounding::Hybrid;
     int edge_samples = 3;
     int edge_subdivision = 2;
+    bool exact = false;      // ray: every active camera traced
     std::size_t inputs = 0;  // 0 = all
 
     [[nodiscard]] bool isRay() const { return method == "ray"; }

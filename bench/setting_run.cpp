@@ -83,7 +83,9 @@ void timeTrace(const RayRenderer& ray, const Camera& view, bool count, ViewRun& 
     if (count) {
         const RenderStats after = ray.stats();
         run.rays += after.rays - before.rays;
-        run.queries += after.camera_rays - before.camera_rays;
+        run.active += after.camera_rays - before.camera_rays;
+        run.queries += after.bvh_queries - before.bvh_queries;
+        run.gathered += after.gathered - before.gathered;
     }
 }
 
@@ -112,9 +114,13 @@ void addViewRun(SettingRun& total, const SettingRun& one) {
     total.build_seconds += one.build_seconds;
     total.views.push_back(one.views.front());
     total.rays += one.rays;
+    total.active += one.active;
     total.queries += one.queries;
+    total.gathered += one.gathered;
     total.stats.rays += one.stats.rays;
     total.stats.camera_rays += one.stats.camera_rays;
+    total.stats.bvh_queries += one.stats.bvh_queries;
+    total.stats.gathered += one.stats.gathered;
     total.stats.scene_builds += one.stats.scene_builds;
     total.stats.surfels += one.stats.surfels;
     total.stats.build_seconds += one.stats.build_seconds;

@@ -41,14 +41,18 @@ struct SettingRun {
     double radius_seconds = 0;  // choosing the radius
     double build_seconds = 0;   // renderer construction and scene builds (ray: prepare())
     std::vector<ViewRun> views;
-    // Ray only, from the trace-only passes over every view: primary rays and first-hit queries.
-    std::size_t rays = 0, queries = 0;
+    // Ray only, from the trace-only passes over every view: primary rays, their active cameras,
+    // first-hit queries and hits gathered from depth maps.
+    std::size_t rays = 0, active = 0, queries = 0, gathered = 0;
     RenderStats stats;
     int threads = 0;
 
     [[nodiscard]] double secondsPerView() const;
     [[nodiscard]] double traceSecondsPerView() const;
-    [[nodiscard]] double activeCamerasPerRay() const { return rays ? double(queries) / rays : 0; }
+    [[nodiscard]] double activeCamerasPerRay() const { return perRay(active); }
+    [[nodiscard]] double queriesPerRay() const { return perRay(queries); }
+    [[nodiscard]] double gatheredPerRay() const { return perRay(gathered); }
+    [[nodiscard]] double perRay(std::size_t n) const { return rays ? double(n) / rays : 0; }
     [[nodiscard]] MeanStd figure(double ViewFigures::*member) const;
 };
 

@@ -76,6 +76,11 @@ struct RenderOptions {
     // footprint, each on an edge taking the stratified rays, box-averaged in linear light
     // (1: the band at pixel scale).
     int edge_subdivision = 2;
+    // Ray renderer: trace every active camera of a ray. By default only the strongest are traced
+    // when they agree on the surface, and the others' hits are taken from their depth maps
+    // where those show that surface (the exact traces being the reference the fast path is
+    // measured against).
+    bool exact = false;
     // Forward warper only.
     Rounding rounding = Rounding::Hybrid;
     Inpaint inpaint = Inpaint::None;

@@ -15,7 +15,9 @@ namespace odibr {
 // What a renderer has done so far. The forward warper has no scenes and counts no queries.
 struct RenderStats {
     std::size_t rays = 0;         // primary rays
-    std::size_t camera_rays = 0;  // first-hit queries issued (rays × traced cameras)
+    std::size_t camera_rays = 0;  // active cameras summed over the rays
+    std::size_t bvh_queries = 0;  // first-hit queries in the cameras' scenes
+    std::size_t gathered = 0;     // active cameras' hits taken from their depth maps instead
     std::size_t scene_builds = 0;
     std::size_t surfels = 0;
     std::size_t scene_bytes_peak = 0;

@@ -21,6 +21,7 @@ struct ExtendArgs {
     double max_dist = 0, fov = 90;
     float zband = kDefaultZBand;
     int k = 1, edge_samples = 3, edge_subdivision = 2, threads = 0;
+    bool exact = false;
     std::vector<double> centre, depth_range;
     bool merge = false, quiet = false;
 };
@@ -61,6 +62,7 @@ ExtendOptions optionsOf(const ExtendArgs& args) {
     o.render.blend.zband = args.zband;
     o.render.edge_samples_per_axis = args.edge_samples;
     o.render.edge_subdivision = args.edge_subdivision;
+    o.render.exact = args.exact;
     o.shard = parseShard(args.shard);
     o.quiet = args.quiet;
     return o;
@@ -144,6 +146,8 @@ Subcommand addExtend(CLI::App& app) {
                     "The depth-edge band as s x s sub-pixels (1 = pixel scale)")
         ->capture_default_str()
         ->check(CLI::Range(1, 4));
+    sub->add_flag("--exact", args->exact,
+                  "Trace every active camera of a ray (the reference for the default fast path)");
     sub->add_option("--threads", args->threads, "Worker threads (0 = all cores)")
         ->capture_default_str();
     sub->add_flag("--quiet", args->quiet, "No progress line");

@@ -29,6 +29,7 @@ struct RenderArgs {
     std::string inpaint = "none", debug, frames, out_format = "png", poses;
     bool fix_edges = false;
     bool cubemap = false;
+    bool exact = false;
     std::string view_dependent = "auto", layers;
     std::string shard, tiles;
     bool merge = false;
@@ -98,6 +99,7 @@ int runRender(const RenderArgs& args) {
     options.inpaint = parseInpaint(args.inpaint);
     options.edge_samples_per_axis = args.edge_samples;
     options.edge_subdivision = args.edge_subdivision;
+    options.exact = args.exact;
     options.fix_edges = args.fix_edges;
     options.threads = args.threads;
     options.view_dependent = parseViewDependent(args.view_dependent);
@@ -195,6 +197,9 @@ Subcommand addRender(CLI::App& app) {
                     "Ray renderer: the depth-edge band as s × s sub-pixels (1 = pixel scale)")
         ->capture_default_str()
         ->check(CLI::Range(1, 4));
+    sub->add_flag("--exact", args->exact,
+                  "Ray renderer: trace every active camera of a ray instead of taking the "
+                  "others' hits from their depth maps where the strongest agree (the reference)");
     sub->add_option("--max-memory", args->max_memory,
                     "Budget for surfel scenes, e.g. 8G (default: half the machine's memory)");
     sub->add_option("--inpaint", args->inpaint,

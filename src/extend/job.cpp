@@ -70,7 +70,8 @@ ExtendJob planJob(const ExtendOptions& options, const LightField& inputs) {
                    {"radius_auto", !(window.radius > 0)},
                    {"zband", options.render.blend.zband},
                    {"edge_samples", options.render.edge_samples_per_axis},
-                   {"edge_subdivision", options.render.edge_subdivision}};
+                   {"edge_subdivision", options.render.edge_subdivision},
+                   {"exact", options.render.exact}};
     d["cameras"] = json::parse(cameraListText(planned));
     job.fingerprint = fnv1a(d.dump());
     return job;

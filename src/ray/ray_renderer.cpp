@@ -40,11 +40,23 @@ struct ActiveCamera {
     int slot;  // index into the view's scene list
 };
 
-// Queries counted by one tile, added to the renderer's totals once the tile is done.
+// Counted by one tile, added to the renderer's totals once the tile is done.
 struct TraceCounts {
     std::size_t rays = 0;
-    std::size_t camera_rays = 0;
+    std::size_t camera_rays = 0;  // active cameras
+    std::size_t queries = 0;      // first-hit queries in a camera's scene
+    std::size_t gathered = 0;     // hits taken from a camera's depth map instead
 };
+
+// The strongest cameras of a ray that are always traced; when their first hits agree, the other
+// active cameras are gathered at that surface. Two, so that one camera's hit is confirmed by
+// another's before the rest are taken from their depth maps.
+constexpr std::size_t kTracedCameras = 2;
+
+// On own-hit rays the cameras are traced in weight order until those left to gather hold at most
+// this share of the ray's window weight (classroom: psnr_edge within 0.16 dB of tracing all,
+// psnr_valid within 0.03).
+constexpr float kOwnHitGatheredShare = 0.3f;
 
 struct CameraHit {
     float t;
@@ -266,6 +278,7 @@ RaySettings raySettingsOf(const RenderOptions& options, double radius) {
     settings.tile_size = options.tile_size;
     settings.edge_samples_per_axis = options.edge_samples_per_axis;
     settings.edge_subdivision = options.edge_subdivision;
+    settings.exact = options.exact;
     return settings;
 }
 
@@ -280,7 +293,7 @@ struct RayRenderer::Impl {
     // the blend's summation order does not depend on the order of the inputs.
     std::vector<int> name_rank;
     mutable SceneCache cache;
-    mutable std::atomic<std::size_t> rays{0}, camera_rays{0};
+    mutable std::atomic<std::size_t> rays{0}, camera_rays{0}, queries{0}, gathered{0};
     bool has_flags = false;  // some input carries View::flag
 
     Impl(std::shared_ptr<const LightField> lf, const RaySettings& s)
@@ -362,6 +375,8 @@ struct RayRenderer::Impl {
             }
             rays.fetch_add(counts.rays, std::memory_order_relaxed);
             camera_rays.fetch_add(counts.camera_rays, std::memory_order_relaxed);
+            queries.fetch_add(counts.queries, std::memory_order_relaxed);
+            gathered.fetch_add(counts.gathered, std::memory_order_relaxed);
         });
     }
 
@@ -369,6 +384,9 @@ struct RayRenderer::Impl {
     // window, heaviest first) and their first hits within the z-band of the nearest. Later
     // cameras only search up to that band, which Embree uses to cull. With `own_hits` an active
     // camera also keeps a farther first hit when its own image sees past the nearest hit.
+    // Unless the settings ask for exact traces, only the strongest cameras are traced and the
+    // others' hits are gathered at the surface they found (gatherHit), each traced after all
+    // where its depth map cannot tell.
     void traceRay(const ViewContext& ctx, const std::vector<int>& slots, const Vec2d& px, Vec3d& d,
                   std::vector<CameraHit>& hits, TraceCounts& counts, bool own_hits = false) const {
         thread_local std::vector<ActiveCamera> active;
@@ -398,14 +416,43 @@ struct RayRenderer::Impl {
         const float band = 1.0f + settings.blend.zband;
         float t_limit = std::numeric_limits<float>::infinity();
         float t_min = t_limit;
-        for (const ActiveCamera& a : active) {
+        const auto trace = [&](const ActiveCamera& a) {
             SurfelScene::Hit hit;
             if (own_hits) t_limit = std::numeric_limits<float>::infinity();
-            if (!ctx.scenes[a.slot]->intersect(ctx.origin_f, df, t_limit, hit)) continue;
+            ++counts.queries;
+            if (!ctx.scenes[a.slot]->intersect(ctx.origin_f, df, t_limit, hit)) return;
             hits.push_back({hit.t, a.weight, a.slot, hit.surfel});
             if (hit.t < t_min) {
                 t_min = hit.t;
                 t_limit = std::nextafter(t_min * band, std::numeric_limits<float>::infinity());
+            }
+        };
+        // Traced: the strongest cameras, any after them until one hits and, on own-hit rays (where
+        // cameras disagree about silhouettes, which a depth map cannot tell), all but a small
+        // share of the window weight. The others are gathered at the nearest surface found.
+        float untraced = 0;
+        for (const ActiveCamera& a : active) untraced += a.weight;
+        const float gathered_share = own_hits ? kOwnHitGatheredShare * untraced : untraced;
+        std::size_t next = 0;
+        while (next < active.size() && (settings.exact || next < kTracedCameras || hits.empty() ||
+                                        untraced > gathered_share)) {
+            untraced -= active[next].weight;
+            trace(active[next++]);
+        }
+        const float t_found = t_min;
+        for (; next < active.size(); ++next) {
+            CameraHit hit;
+            switch (gatherHit(ctx, active[next], d, t_found, own_hits, hit)) {
+                case Gathered::Hit:
+                    hits.push_back(hit);
+                    t_min = std::min(t_min, hit.t);
+                    [[fallthrough]];
+                case Gathered::Miss:
+                    ++counts.gathered;
+                    break;
+                case Gathered::Unknown:
+                    trace(active[next]);
+                    break;
             }
         }
         const Vec3d nearest = ctx.view.C + double(t_min) * d;
@@ -417,6 +464,74 @@ struct RayRenderer::Impl {
                                              !seesPast(ctx.candidates[h.slot], nearest);
                                   }),
                    hits.end());
+    }
+
+    // An active camera's first hit on the view ray d, taken from its depth map instead of its
+    // scene, given the nearest surface point the traced cameras found at t. The point projects
+    // into the camera onto a pixel that
+    //   - sees that same surface and touches no depth edge: the ray meets that pixel's disc
+    //     (discs cover their pixel's footprint) and nothing of this camera in front of it;
+    //   - lies outside the image, has no depth, or sees a nearer surface (the point is hidden
+    //     from the camera): the camera has no surface there, and a surface of its own in front
+    //     of the point would have been one of the traced cameras' too;
+    //   - sees a farther surface: no hit near the point either, but with `own_hits` the camera's
+    //     own farther hit counts, which only a trace finds;
+    //   - touches a depth edge: the camera's discs there are cut to the edge, so only a trace
+    //     tells whether the ray meets one.
+    enum class Gathered { Hit, Miss, Unknown };
+    Gathered gatherHit(const ViewContext& ctx, const ActiveCamera& a, const Vec3d& d, float t,
+                       bool own_hits, CameraHit& out) const {
+        const int c = ctx.candidates[a.slot];
+        const Camera& cam = cameras[c];
+        const Vec3d p = ctx.view_centres[a.slot] + double(t) * (cam.R_wc.transpose() * d);
+        const auto px = cam.projectCamera(p);
+        if (!px) return Gathered::Miss;
+        if (!cam.contains(*px)) {
+            // Discs of the border pixels reach a little past the image.
+            const bool near = px->x() > -kMaxDiscReach && px->y() > -kMaxDiscReach &&
+                              px->x() < cam.width + kMaxDiscReach &&
+                              px->y() < cam.height + kMaxDiscReach;
+            return near ? Gathered::Unknown : Gathered::Miss;
+        }
+        const int x = int(px->x()), y = int(px->y());
+        const std::size_t pixel = std::size_t(y) * cam.width + std::size_t(x);
+        const SurfelSet& surfels = ctx.scenes[a.slot]->surfels();
+        if (surfels.surfel_of_pixel[pixel] == kNoSurfel) return Gathered::Miss;
+        const std::uint8_t flags = surfels.pixel_flags[pixel];
+        if (flags & kEdgePixel) return Gathered::Unknown;
+        // The disc a trace would meet first: the nearest of those within reach that the ray
+        // crosses (neighbouring discs overlap, and on a slanted or curved surface one of them may
+        // lie in front of the pixel's own).
+        const Vec3f df = d.cast<float>();
+        const int reach = discReach(flags);
+        float t_first = std::numeric_limits<float>::infinity();
+        std::uint32_t first = kNoSurfel;
+        for (int ny = std::max(0, y - reach); ny <= std::min(cam.height - 1, y + reach); ++ny) {
+            const std::uint32_t* row = &surfels.surfel_of_pixel[std::size_t(ny) * cam.width];
+            for (int nx = std::max(0, x - reach); nx <= std::min(cam.width - 1, x + reach); ++nx) {
+                const std::uint32_t s = row[nx];
+                if (s == kNoSurfel) continue;
+                const Vec3f n = surfels.normal(s);
+                const float facing = n.dot(df);
+                const Vec3f centre = surfels.centre(s) - ctx.origin_f;
+                const float t_disc = centre.dot(n) / facing;
+                if (!(t_disc > 0 && t_disc < t_first)) continue;
+                const float r = surfels.radius(s);
+                if ((df * t_disc - centre).squaredNorm() > r * r) continue;
+                t_first = t_disc, first = s;
+            }
+        }
+        if (first == kNoSurfel) return Gathered::Unknown;
+        // The same surface: the pixel's depth agrees or, across a slanted pixel whose depth
+        // varies more than that, the disc meets the ray at the point.
+        const float seen = light_field.views[c].depth.pixels[pixel];
+        const float depth = float(cam.depthOf(p));
+        const float zband = settings.blend.zband;
+        if (!sameSurface(seen, depth, zband) && !sameSurface(t_first, t, zband)) {
+            return own_hits ? Gathered::Unknown : Gathered::Miss;
+        }
+        out = {t_first, a.weight, a.slot, first};
+        return Gathered::Hit;
     }
 
     // Whether camera c's own depth map shows something behind a point (so that its farther
@@ -757,6 +872,8 @@ RenderStats RayRenderer::stats() const {
     RenderStats s;
     s.rays = m_impl->rays.load();
     s.camera_rays = m_impl->camera_rays.load();
+    s.bvh_queries = m_impl->queries.load();
+    s.gathered = m_impl->gathered.load();
     s.scene_builds = cache.builds;
     s.surfels = cache.surfels;
     s.scene_bytes_peak = cache.bytes_peak;

@@ -29,6 +29,8 @@ struct RaySettings {
     int edge_samples_per_axis = 3;
     // The edge band at s × s sub-pixels (RenderOptions::edge_subdivision).
     int edge_subdivision = 2;
+    // Every active camera traced (RenderOptions::exact).
+    bool exact = false;
 };
 
 // The ray renderer's settings for pipeline options and a chosen radius.

@@ -11,7 +11,8 @@ namespace odibr {
 
 namespace {
 
-// Measured: ≈ 32 B of surfel buffers plus ≤ 30 B of BVH per surfel.
+// Measured ≈ 63 B per surfel (classroom rig): 32 B of surfel buffers, 4 B of the pixel's map to
+// its surfel, the rest BVH.
 constexpr std::size_t kBytesPerSurfelEstimate = 64;
 
 // "1.0 KiB", "68.0 KiB", "3.2 MiB", "1.50 GiB".

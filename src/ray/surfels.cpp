@@ -154,6 +154,7 @@ SurfelSet buildSurfels(const View& view, const Vec3d& origin, const SurfelSettin
     set.normals.assign(4 * n + 4, 0.0f);
     set.count = n;
     set.pixel_flags.assign(std::size_t(w) * h, 0);
+    set.surfel_of_pixel.assign(std::size_t(w) * h, kNoSurfel);
 
     const Mat3d R = cam.R_wc;
     const Vec3d C = cam.C - origin;
@@ -212,8 +213,15 @@ SurfelSet buildSurfels(const View& view, const Vec3d& origin, const SurfelSettin
             nn[0] = float(n_world.x()), nn[1] = float(n_world.y()), nn[2] = float(n_world.z());
             const std::uint32_t pixel = std::uint32_t(y) * std::uint32_t(w) + std::uint32_t(x);
             std::memcpy(&nn[3], &pixel, sizeof pixel);
+            set.surfel_of_pixel[pixel] = slot;
+            // The disc's reach in pixels after the cuts above, for a lookup of the discs a ray
+            // may meet near a pixel.
+            const double final_reach = std::ceil(
+                radius / std::max(fronto ? fronto_radius : radius, 1e-30) * std::sqrt(0.5));
+            set.pixel_flags[pixel] =
+                std::uint8_t(std::clamp(int(final_reach), 1, kMaxDiscReach) << kDiscReachShift);
             if (touchesDepthEdge(view.depth, x, y, settings.edge_threshold)) {
-                set.pixel_flags[pixel] = kEdgePixel;
+                set.pixel_flags[pixel] |= kEdgePixel;
             }
             ++slot;
         }

@@ -27,6 +27,15 @@ enum PixelFlag : std::uint8_t {
     // pixel: one smooth surface, which a sample there may interpolate without checking depths.
     kSmoothBlock = 2,
 };
+// Bits 2–3: how many pixels from its own the pixel's disc reaches (1 to kMaxDiscReach; more
+// is recorded as kMaxDiscReach), 0 for a pixel without a disc.
+constexpr int kDiscReachShift = 2;
+constexpr int kMaxDiscReach = 3;
+[[nodiscard]] inline int discReach(std::uint8_t flags) {
+    return (flags >> kDiscReachShift) & 3;
+}
+
+constexpr std::uint32_t kNoSurfel = 0xFFFFFFFFu;
 
 struct SurfelSet {
     // Per surfel, (x, y, z, radius) relative to `origin`, and a unit normal followed by the
@@ -35,15 +44,17 @@ struct SurfelSet {
     // pixel index shares the normal's cache line, which the intersection has just read.
     std::vector<float> centres;  // 4 floats per surfel
     std::vector<float> normals;  // 4 floats per surfel
-    // Per pixel of the view, PixelFlag bits.
+    // Per pixel of the view, PixelFlag bits, and its surfel (kNoSurfel where the pixel has no
+    // depth): a point projected into the view finds the disc that covers it.
     std::vector<std::uint8_t> pixel_flags;
+    std::vector<std::uint32_t> surfel_of_pixel;
     Vec3d origin = Vec3d::Zero();
     std::size_t count = 0;
 
     [[nodiscard]] std::size_t size() const { return count; }
     [[nodiscard]] std::size_t bytes() const {
         return centres.capacity() * sizeof(float) + normals.capacity() * sizeof(float) +
-               pixel_flags.capacity();
+               pixel_flags.capacity() + surfel_of_pixel.capacity() * sizeof(std::uint32_t);
     }
     [[nodiscard]] std::uint32_t pixel(std::size_t i) const {
         std::uint32_t index;

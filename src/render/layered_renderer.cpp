@@ -56,6 +56,8 @@ RenderStats LayeredRenderer::stats() const {
     const RenderStats p = m_parallax->stats();
     s.rays += p.rays;
     s.camera_rays += p.camera_rays;
+    s.bvh_queries += p.bvh_queries;
+    s.gathered += p.gathered;
     s.scene_builds += p.scene_builds;
     s.surfels += p.surfels;
     s.scene_bytes_peak += p.scene_bytes_peak;

@@ -362,12 +362,18 @@ nlohmann::json reportObject(const RenderReport& report) {
                               {"flagged_fraction", vd.flagged}};
     if (report.ray) {
         const RenderStats& s = *report.ray;
-        json["ray"] = {
-            {"scene_builds", s.scene_builds},
-            {"surfels", s.surfels},
-            {"scene_bytes_peak", s.scene_bytes_peak},
-            {"build_seconds", s.build_seconds},
-            {"active_cameras_per_ray", s.rays ? double(s.camera_rays) / double(s.rays) : 0.0}};
+        const auto perRay = [&](std::size_t n) {
+            return s.rays ? double(n) / double(s.rays) : 0.0;
+        };
+        json["ray"] = {{"scene_builds", s.scene_builds},
+                       {"surfels", s.surfels},
+                       {"scene_bytes_peak", s.scene_bytes_peak},
+                       {"build_seconds", s.build_seconds},
+                       {"exact", report.options.exact},
+                       {"rays", s.rays},
+                       {"active_cameras_per_ray", perRay(s.camera_rays)},
+                       {"bvh_queries_per_ray", perRay(s.bvh_queries)},
+                       {"gathered_per_ray", perRay(s.gathered)}};
     }
     return json;
 }

@@ -52,6 +52,7 @@ json renderSettings(const RenderOptions& o) {
             {"tile_size", o.tile_size},
             {"edge_samples", o.edge_samples_per_axis},
             {"edge_subdivision", o.edge_subdivision},
+            {"exact", o.exact},
             {"rounding", roundingName(o.rounding)},
             {"inpaint", inpaintName(o.inpaint)},
             {"fix_edges", o.fix_edges},

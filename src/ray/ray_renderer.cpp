@@ -58,6 +58,9 @@ constexpr std::size_t kTracedCameras = 2;
 // psnr_valid within 0.03).
 constexpr float kOwnHitGatheredShare = 0.3f;
 
+// How far past its image, in pixels, a camera's border discs may reach.
+constexpr double kBorderReach = 2.0;
+
 struct CameraHit {
     float t;
     float weight;
@@ -488,9 +491,9 @@ struct RayRenderer::Impl {
         if (!px) return Gathered::Miss;
         if (!cam.contains(*px)) {
             // Discs of the border pixels reach a little past the image.
-            const bool near = px->x() > -kMaxDiscReach && px->y() > -kMaxDiscReach &&
-                              px->x() < cam.width + kMaxDiscReach &&
-                              px->y() < cam.height + kMaxDiscReach;
+            const bool near = px->x() > -kBorderReach && px->y() > -kBorderReach &&
+                              px->x() < cam.width + kBorderReach &&
+                              px->y() < cam.height + kBorderReach;
             return near ? Gathered::Unknown : Gathered::Miss;
         }
         const int x = int(px->x()), y = int(px->y());

@@ -375,6 +375,8 @@ py::dict statsOf(const RenderStats& s) {
     py::dict d;
     d["rays"] = s.rays;
     d["camera_rays"] = s.camera_rays;
+    d["bvh_queries"] = s.bvh_queries;
+    d["gathered"] = s.gathered;
     d["scene_builds"] = s.scene_builds;
     d["surfels"] = s.surfels;
     d["scene_bytes_peak"] = s.scene_bytes_peak;
@@ -454,7 +456,8 @@ constexpr const char* kRendererDoc =
 method: "ray" (surfels) or "warp" (forward warping); falloff: "gaussian" or "linear";
 radius: None or "auto" to choose the disk radius, else metres; zband: relative depth band
 that blends with the nearest sample; edge_samples: n x n colour rays on depth edges (ray); edge_subdivision: the depth-edge band as
-s x s sub-pixels (ray, 1 = pixel scale);
+s x s sub-pixels (ray, 1 = pixel scale); exact: trace every active camera of a ray instead of
+taking the others' hits from their depth maps where the strongest agree (ray, the reference);
 rounding: "hybrid", "nearest" or "four" (warp); inpaint: "none" or "depth"; fix_edges:
 recolour input pixels across depth edges first; threads: worker threads (0 = all cores);
 max_memory: surfel-scene budget in bytes (None = the default share of memory).
@@ -468,9 +471,9 @@ void bindRenderer(py::module_& m) {
     py::class_<PyRenderer>(m, "Renderer", kRendererDoc)
         .def(py::init([](const LightFieldHandle& light_field, const std::string& method,
                          const std::string& falloff, const py::object& radius, float zband,
-                         int edge_samples, int edge_subdivision, const std::string& rounding,
-                         const std::string& inpaint, bool fix_edges, int threads,
-                         std::optional<std::size_t> max_memory,
+                         int edge_samples, int edge_subdivision, bool exact,
+                         const std::string& rounding, const std::string& inpaint, bool fix_edges,
+                         int threads, std::optional<std::size_t> max_memory,
                          const std::vector<CameraEntry>& views) {
                  RenderOptions o;
                  o.method = parsed(methodFromName(method), "method", method, "ray or warp");
@@ -480,6 +483,7 @@ void bindRenderer(py::module_& m) {
                  o.blend.zband = zband;
                  o.edge_samples_per_axis = edge_samples;
                  o.edge_subdivision = edge_subdivision;
+                 o.exact = exact;
                  o.rounding = parsed(roundingFromName(rounding), "rounding", rounding,
                                      "hybrid, nearest or four");
                  o.inpaint = parsed(inpaintFromName(inpaint), "inpaint", inpaint, "none or depth");
@@ -492,8 +496,9 @@ void bindRenderer(py::module_& m) {
              py::arg("light_field"), py::kw_only(), py::arg("method") = "ray",
              py::arg("falloff") = "gaussian", py::arg("radius") = py::none(),
              py::arg("zband") = kDefaultZBand, py::arg("edge_samples") = 3,
-             py::arg("edge_subdivision") = 2, py::arg("rounding") = "hybrid",
-             py::arg("inpaint") = "none", py::arg("fix_edges") = false, py::arg("threads") = 0,
+             py::arg("edge_subdivision") = 2, py::arg("exact") = false,
+             py::arg("rounding") = "hybrid", py::arg("inpaint") = "none",
+             py::arg("fix_edges") = false, py::arg("threads") = 0,
              py::arg("max_memory") = py::none(), py::arg("views") = std::vector<CameraEntry>{})
         .def(
             "render",

@@ -91,6 +91,8 @@ const std::vector<std::string> kCsvHeader = {"source",
                                              "cpu_ns_per_query",
                                              "cpu_share",
                                              "active_cams_per_ray",
+                                             "bvh_queries_per_ray",
+                                             "gathered_per_ray",
                                              "bytes_per_surfel",
                                              "surfels",
                                              "scene_mib_peak",
@@ -104,10 +106,11 @@ const std::vector<std::string> kCsvHeader = {"source",
                                              "depth_rel_median_pct"};
 
 const std::vector<std::string> kMarkdownHeader = {
-    "source",     "setting",      "radius m",     "load s",           "build s",
-    "s/view",     "trace s/view", "render/trace", "CPU render/trace", "Mrays/s",
-    "Mqueries/s", "CPU ns/query", "CPU share",    "cams/ray",         "B/surfel",
-    "scene MiB",  "peak RSS MiB", "psnr_valid",   "holes %",          "ssim"};
+    "source",      "setting",      "radius m",     "load s",           "build s",
+    "s/view",      "trace s/view", "render/trace", "CPU render/trace", "Mrays/s",
+    "Mqueries/s",  "CPU ns/query", "CPU share",    "CPU s/view",       "cams/ray",
+    "queries/ray", "gathered/ray", "B/surfel",     "scene MiB",        "peak RSS MiB",
+    "psnr_valid",  "holes %",      "ssim"};
 
 std::vector<std::string> csvRow(const json& r, const Derived& d) {
     return {r.value("label", ""),
@@ -134,6 +137,8 @@ std::vector<std::string> csvRow(const json& r, const Derived& d) {
             fixed(d.cpu_ns_per_query, 1),
             fixed(d.cpu_share, 3),
             fixed(num(r, "active_cameras_per_ray"), 3),
+            fixed(num(r, "bvh_queries_per_ray"), 3),
+            fixed(num(r, "gathered_per_ray"), 3),
             fixed(d.bytes_per_surfel, 1),
             fixed(num(r, "surfels"), 0),
             fixed(num(r, "scene_bytes_peak") / kMiB, 1),
@@ -163,7 +168,10 @@ std::vector<std::string> markdownRow(const json& r, const Derived& d) {
             ray ? fixed(d.mqueries, 2) : "-",
             ray ? fixed(d.cpu_ns_per_query, 0) : "-",
             fixed(d.cpu_share, 2),
+            fixed(d.cpu_per_view, 3),
             ray ? fixed(num(r, "active_cameras_per_ray"), 2) : "-",
+            ray ? fixed(num(r, "bvh_queries_per_ray"), 2) : "-",
+            ray ? fixed(num(r, "gathered_per_ray"), 2) : "-",
             ray ? fixed(d.bytes_per_surfel, 1) : "-",
             ray ? fixed(num(r, "scene_bytes_peak") / kMiB, 0) : "-",
             fixed(num(r, "peak_rss_bytes") / kMiB, 0),
@@ -220,12 +228,15 @@ const char* const kColumnsNote =
     "surfel scene builds for every view (prepare()); s/view and trace s/view = mean over "
     "the views of the fastest of the repeats of render() and traceOnly() (the first-hit "
     "queries alone); render/trace = their ratio; Mrays/s = view pixels per second of "
-    "render(); Mqueries/s = first-hit queries (rays × active cameras) per second of "
-    "traceOnly(); CPU ns/query = CPU time (all threads) of traceOnly() per query, the cost "
-    "of one first-hit query on one core, far steadier than wall time on a shared machine; "
+    "render(); Mqueries/s = first-hit queries in the cameras' scenes per second of "
+    "traceOnly(); CPU ns/query = CPU time (all threads) of traceOnly() per such query (with "
+    "the hits gathered from depth maps on the default path; an `exact` setting traces every "
+    "active camera), far steadier than wall time on a shared machine; "
     "CPU render/trace = the ratio in CPU time; CPU share = CPU time of render() over "
-    "wall time × threads (below 1: the cores were shared or idle); cams/ray = active "
-    "cameras per primary ray; B/surfel = scene bytes (surfel buffers and BVH) per surfel; "
+    "wall time × threads (below 1: the cores were shared or idle); CPU s/view = CPU time "
+    "of render() per view, all threads; cams/ray = active cameras per primary ray, "
+    "queries/ray = those traced, gathered/ray = those taken from their depth maps; B/surfel = "
+    "scene bytes (surfel buffers and BVH) per surfel; "
     "peak RSS = the run's process (getrusage); psnr_valid = PSNR on 8-bit sRGB with holes "
     "excluded, mean over the views; Δ = ray − warp.\n";
 

@@ -81,6 +81,19 @@ def test_render_matches_command_line(light_field, gt_cameras, cli_render, method
         assert np.array_equal(holes, mask)
 
 
+def test_exact_traces_every_active_camera(light_field, gt_cameras):
+    view = gt_cameras[0]
+    fast = odibr.Renderer(light_field, views=[view])
+    exact = odibr.Renderer(light_field, views=[view], exact=True)
+    fast_rgb, fast_depth, fast_holes = fast.render(view)
+    exact_rgb, exact_depth, exact_holes = exact.render(view)
+    assert exact.stats["gathered"] == 0
+    assert exact.stats["bvh_queries"] == exact.stats["camera_rays"]
+    assert fast.stats["gathered"] > 0
+    assert fast.stats["gathered"] + fast.stats["bvh_queries"] == fast.stats["camera_rays"]
+    assert odibr.evaluate(fast_rgb, exact_rgb)["psnr"] >= 40.0
+
+
 def test_render_without_views_chooses_the_radius_per_camera(light_field, gt_cameras):
     near = gt_cameras[0]
     far = copy.copy(near)

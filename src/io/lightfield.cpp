@@ -165,7 +165,12 @@ Image loadColor(const fs::path& file, const CameraEntry& entry, std::size_t fram
         // Rescale from the declared code to [0, 1], then decode sRGB.
         const auto levels = levelsOf(file, stored, entry, bits, "BitDepthColor", used);
         const float scale = 1.0f / float((1u << bits) - 1);
-        for (std::size_t i = 0; i < levels.size(); ++i) values[i] = srgbToLinear(levels[i] * scale);
+        // One decode per code, not per sample: the same values, without a pow per sample.
+        std::vector<float> linear(std::size_t(1) << bits);
+        for (std::size_t code = 0; code < linear.size(); ++code) {
+            linear[code] = srgbToLinear(float(code) * scale);
+        }
+        for (std::size_t i = 0; i < levels.size(); ++i) values[i] = linear[levels[i]];
     }
     Image rgb(in.width, in.height, 3);
     for (std::size_t p = 0; p < in.pixelCount(); ++p) {

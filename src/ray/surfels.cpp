@@ -14,21 +14,43 @@
 namespace odibr {
 namespace {
 
-// Camera-frame geometry of one view, evaluated once per pixel and per pixel corner.
+// Camera-frame geometry of one view. The points and the rays through the pixel corners are
+// evaluated once each: every pixel needs its own and its neighbours' points and the rays through
+// its four corners.
 class ViewGeometry {
   public:
     explicit ViewGeometry(const View& view)
-        : m_cam(view.camera()), m_depth(view.depth), m_w(m_cam.width), m_h(m_cam.height) {}
+        : m_cam(view.camera()),
+          m_depth(view.depth),
+          m_w(m_cam.width),
+          m_h(m_cam.height),
+          m_points(std::size_t(m_w) * m_h),
+          m_corners(std::size_t(m_w + 1) * (m_h + 1)) {
+        tbb::parallel_for(0, m_h + 1, [&](int y) {
+            for (int x = 0; x <= m_w; ++x) {
+                m_corners[std::size_t(y) * (m_w + 1) + x] =
+                    m_cam.directionCamera({double(x), double(y)});
+            }
+            if (y == m_h) return;
+            for (int x = 0; x < m_w; ++x) {
+                const std::size_t p = std::size_t(y) * m_w + x;
+                m_points[p] = m_cam.unprojectCamera({x + 0.5, y + 0.5}, m_depth.pixels[p]);
+            }
+        });
+    }
 
     [[nodiscard]] bool valid(int x, int y) const {
         return x >= 0 && y >= 0 && x < m_w && y < m_h && isValidDepth(m_depth.at(x, y));
     }
     [[nodiscard]] float depth(int x, int y) const { return m_depth.at(x, y); }
-    [[nodiscard]] Vec3d point(int x, int y) const {
-        return m_cam.unprojectCamera({x + 0.5, y + 0.5}, m_depth.at(x, y));
+    [[nodiscard]] const Vec3d& point(int x, int y) const {
+        return m_points[std::size_t(y) * m_w + x];
     }
-    [[nodiscard]] Vec3d cornerDirection(int x, int y) const {
-        return m_cam.directionCamera({double(x), double(y)});
+    [[nodiscard]] Vec3d centreDirection(int x, int y) const {
+        return m_cam.directionCamera({x + 0.5, y + 0.5});
+    }
+    [[nodiscard]] const Vec3d& cornerDirection(int x, int y) const {
+        return m_corners[std::size_t(y) * (m_w + 1) + x];
     }
 
     // Tangent along one image axis from the neighbours on the same surface, if any.
@@ -65,7 +87,7 @@ class ViewGeometry {
         const float zn = depth(nx, ny);
         if (zn <= z || sameSurface(z, zn, threshold)) return false;
         if (!plane) return true;
-        const double denom = m_cam.directionCamera({nx + 0.5, ny + 0.5}).dot(*plane);
+        const double denom = centreDirection(nx, ny).dot(*plane);
         const double predicted = std::abs(denom) < 1e-12 ? 0.0 : offset / denom;
         return !(predicted > 0 && sameSurface(zn, float(predicted), threshold));
     }
@@ -80,7 +102,7 @@ class ViewGeometry {
             for (int nx = std::max(0, x - reach); nx <= std::min(m_w - 1, x + reach); ++nx) {
                 if (beyondEdge(nx, ny, z, plane, offset, threshold)) {
                     const bool adjacent = std::abs(nx - x) <= 1 && std::abs(ny - y) <= 1;
-                    visit(m_cam.directionCamera({nx + 0.5, ny + 0.5}), adjacent);
+                    visit(centreDirection(nx, ny), adjacent);
                 }
             }
         }
@@ -90,6 +112,7 @@ class ViewGeometry {
     const Camera& m_cam;
     const Image& m_depth;
     int m_w, m_h;
+    std::vector<Vec3d> m_points, m_corners;
 };
 
 // Where the four corner rays of a pixel ((x, y), (x+1, y), (x, y+1), (x+1, y+1)) meet the
@@ -162,7 +185,7 @@ SurfelSet buildSurfels(const View& view, const Vec3d& origin, const SurfelSettin
         std::uint32_t slot = row_start[y];
         for (int x = 0; x < w; ++x) {
             if (!geometry.valid(x, y)) continue;
-            const Vec3d p = geometry.point(x, y);
+            const Vec3d& p = geometry.point(x, y);
             const auto tx = geometry.tangent(x, y, 1, 0, settings.edge_threshold);
             const auto ty = geometry.tangent(x, y, 0, 1, settings.edge_threshold);
             const Vec3d facing = -p.normalized();
@@ -214,10 +237,12 @@ SurfelSet buildSurfels(const View& view, const Vec3d& origin, const SurfelSettin
             const std::uint32_t pixel = std::uint32_t(y) * std::uint32_t(w) + std::uint32_t(x);
             std::memcpy(&nn[3], &pixel, sizeof pixel);
             set.surfel_of_pixel[pixel] = slot;
-            // The disc's reach in pixels after the cuts above, for a lookup of the discs a ray
-            // may meet near a pixel.
-            const double final_reach = std::ceil(
-                radius / std::max(fronto ? fronto_radius : radius, 1e-30) * std::sqrt(0.5));
+            // The disc's reach after the cuts above: the pixels at Chebyshev distance k whose area
+            // it may cover, its radius in pixel pitches being at least k − 1/2. For a lookup of
+            // the discs a ray may meet within a pixel.
+            const double pitches =
+                radius / std::max(fronto ? fronto_radius : radius, 1e-30) * std::sqrt(0.5);
+            const double final_reach = std::floor(pitches + 0.5);
             set.pixel_flags[pixel] =
                 std::uint8_t(std::clamp(int(final_reach), 1, kMaxDiscReach) << kDiscReachShift);
             if (touchesDepthEdge(view.depth, x, y, settings.edge_threshold)) {

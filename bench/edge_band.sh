@@ -10,18 +10,9 @@
 #   BUILD  environment: the build folder holding odibr (default build)
 #   REPS   environment: renders per setting, alternating (default 3)
 set -euo pipefail
-root=$(cd "$(dirname "$0")/.." && pwd)
-build=${BUILD:-build}
-[[ $build = /* ]] || build="$root/$build"
-out=${1:-bench-results/edge_band}
+out_default=bench-results/edge_band
+source "$(dirname "$0")/script_setup.sh"
 reps=${REPS:-3}
-odibr=$build/odibr
-[[ -x $odibr ]] || cmake --build "$build" --target odibr
-mkdir -p "$out"
-out=$(cd "$out" && pwd)
-work=$(mktemp -d)
-trap 'rm -rf "$work"' EXIT
-export ODIBR_CACHE_DIR=$work/cache
 TIMEFORMAT='%R %U %S'
 
 # run LF NAME: the alternating renders of one light field, then eval; writes NAME_*.json/.time

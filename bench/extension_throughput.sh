@@ -15,20 +15,11 @@
 #   SMALL, LARGE  environment: views of the two runs (default 2 and 6)
 #   NODE_CORES    environment: cores of the cluster node to project for (default 64)
 set -euo pipefail
-root=$(cd "$(dirname "$0")/.." && pwd)
-build=${BUILD:-build}
-[[ $build = /* ]] || build="$root/$build"
-out=${1:-bench-results/extension_throughput}
+out_default=bench-results/extension_throughput
+source "$(dirname "$0")/script_setup.sh"
 small=${SMALL:-2}
 large=${LARGE:-6}
 node_cores=${NODE_CORES:-64}
-odibr=$build/odibr
-[[ -x $odibr ]] || cmake --build "$build" --target odibr
-mkdir -p "$out"
-out=$(cd "$out" && pwd)
-work=$(mktemp -d)
-trap 'rm -rf "$work"' EXIT
-export ODIBR_CACHE_DIR=$work/cache
 TIMEFORMAT='%R %U %S'
 
 "$odibr" synth --scene room --rig icosphere:2:0.9 --res 512 --fov 110 --samples 1 --gt none \

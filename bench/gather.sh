@@ -12,18 +12,9 @@
 #   REPS   environment: renders per setting, alternating (default 3)
 #   SCALE  environment: 0 leaves the scale run out (default 1)
 set -euo pipefail
-root=$(cd "$(dirname "$0")/.." && pwd)
-build=${BUILD:-build}
-[[ $build = /* ]] || build="$root/$build"
-out=${1:-bench-results/gather}
+out_default=bench-results/gather
+source "$(dirname "$0")/script_setup.sh"
 reps=${REPS:-3}
-odibr=$build/odibr
-[[ -x $odibr ]] || cmake --build "$build" --target odibr
-mkdir -p "$out"
-out=$(cd "$out" && pwd)
-work=$(mktemp -d)
-trap 'rm -rf "$work"' EXIT
-export ODIBR_CACHE_DIR=$work/cache
 TIMEFORMAT='%R %U %S'
 modes=(exact fast)
 

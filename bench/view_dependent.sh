@@ -10,17 +10,9 @@
 #   BUILD  environment: the build folder holding odibr (default build)
 #   RES    environment: input resolution of the synthetic rig (default 256)
 set -euo pipefail
-root=$(cd "$(dirname "$0")/.." && pwd)
-build=${BUILD:-build}
-[[ $build = /* ]] || build="$root/$build"
-out=${1:-bench-results/view_dependent}
+out_default=bench-results/view_dependent
+source "$(dirname "$0")/script_setup.sh"
 res=${RES:-256}
-odibr=$build/odibr
-[[ -x $odibr ]] || cmake --build "$build" --target odibr
-mkdir -p "$out"
-work=$(mktemp -d)
-trap 'rm -rf "$work"' EXIT
-export ODIBR_CACHE_DIR=$work/cache
 
 lf=$work/mirror
 "$odibr" synth --scene mirror --rig icosphere:2:0.4 --res "$res" --fov 110 --out "$lf" > /dev/null

@@ -120,6 +120,32 @@ TEST(HardCases, DiskWindowAtTheCameraCentreWeighsOne) {
     }
 }
 
+// The ray renderer's per-view form of the window (the terms of one camera and one virtual centre
+// evaluated once) weighs every unit direction as the line-by-line form does, for oriented and
+// omnidirectional cameras, lines that miss the plane included.
+TEST(HardCases, DiskWindowFromAFixedCentreWeighsAsLineByLine) {
+    std::mt19937 rng(9);
+    std::normal_distribution<float> n(0, 1);
+    for (int i = 0; i < 2000; ++i) {
+        const Vec3f O(n(rng), n(rng), n(rng)), C = O + 0.5f * Vec3f(n(rng), n(rng), n(rng));
+        const Vec3f a =
+            i % 5 == 0 ? Vec3f(Vec3f::Zero()) : Vec3f(n(rng), n(rng), n(rng)).normalized();
+        const WindowFromCentre window(O, C, a);
+        const Vec3f d = Vec3f(n(rng), n(rng), n(rng)).normalized();
+        const float rho = windowDistance(O, d, C, a);
+        if (std::isinf(rho)) {
+            EXPECT_TRUE(std::isinf(window.squaredDistance(d)));
+        } else {
+            EXPECT_NEAR(std::sqrt(window.squaredDistance(d)), rho, 1e-5f * (1 + rho));
+        }
+        for (const Falloff f : {Falloff::Gaussian, Falloff::Linear}) {
+            const DiskWindow disk{f, 0.6};
+            if (std::abs(rho - 0.6f) < 1e-4f) continue;  // on the rim either may round to 0
+            EXPECT_NEAR(disk.weight(window, d), disk.weight(O, d, C, a), 1e-5f) << i;
+        }
+    }
+}
+
 // The cones the ray renderer culls tiles with hold every ray of the tile, across the seam and
 // at the poles (angles within 1e-9 rad).
 TEST(HardCases, EquirectangularTileConesHoldTheirRays) {

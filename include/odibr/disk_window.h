@@ -53,6 +53,31 @@ template <typename Scalar>
     return std::exp(-rho * rho / (Scalar(2) * sigma * sigma));
 }
 
+// One camera's window seen from a fixed virtual centre O, for the many unit directions d from it
+// that a renderer tests: windowDistance() squared, with what does not depend on d evaluated once
+// and no square root.
+class WindowFromCentre {
+  public:
+    WindowFromCentre(const Vec3f& O, const Vec3f& C, const Vec3f& a)
+        : m_to_centre(C - O),
+          m_axis(a),
+          m_axis_offset((C - O).dot(a)),
+          m_omni(a.squaredNorm() == 0.0f) {}
+
+    // rho² for a unit direction d; +inf where the line never crosses the plane the camera's way.
+    [[nodiscard]] float squaredDistance(const Vec3f& d) const {
+        if (m_omni) return (m_to_centre - m_to_centre.dot(d) * d).squaredNorm();
+        const float denom = d.dot(m_axis);
+        if (!(denom > 1e-7f)) return std::numeric_limits<float>::infinity();
+        return ((m_axis_offset / denom) * d - m_to_centre).squaredNorm();
+    }
+
+  private:
+    Vec3f m_to_centre, m_axis;
+    float m_axis_offset;
+    bool m_omni;
+};
+
 struct DiskWindow {
     Falloff falloff = Falloff::Gaussian;
     double radius = 0;
@@ -61,6 +86,15 @@ struct DiskWindow {
     [[nodiscard]] auto weight(const Vec& O, const Vec& d, const Vec& C, const Vec& a) const {
         using Scalar = typename Vec::Scalar;
         return falloffWeight<Scalar>(falloff, windowDistance(O, d, C, a), Scalar(radius));
+    }
+    // The weight of a unit direction d from the window's centre (WindowFromCentre).
+    [[nodiscard]] float weight(const WindowFromCentre& window, const Vec3f& d) const {
+        const float rho2 = window.squaredDistance(d), r = float(radius);
+        if (!(rho2 <= r * r)) return 0.0f;
+        if (falloff == Falloff::Linear) return r > 0 ? 1.0f - std::sqrt(rho2) / r : 1.0f;
+        if (rho2 == 0) return 1.0f;
+        const float sigma = r / 3.0f;
+        return std::exp(-rho2 / (2.0f * sigma * sigma));
     }
 };
 

@@ -329,17 +329,20 @@ struct RayRenderer::Impl {
         std::vector<int> candidates;                             // cameras the view can activate
         std::vector<std::shared_ptr<const SurfelScene>> scenes;  // aligned with candidates
         Vec3f origin_f;                                          // the view centre, rebased
-        std::vector<Vec3d> view_centres;  // the view centre in each candidate's camera frame
+        std::vector<Vec3d> view_centres;        // the view centre in each candidate's camera frame
+        std::vector<WindowFromCentre> windows;  // each candidate's window from the view centre
     };
 
     ViewContext begin(const Camera& view) const {
-        ViewContext ctx{view,
-                        camerasWithinWindow(viewCone(view), cameras, settings.blend.window.radius),
-                        {},
-                        (view.C - origin).cast<float>(),
-                        {}};
+        ViewContext ctx{
+            view, camerasWithinWindow(viewCone(view), cameras, settings.blend.window.radius),
+            {},   (view.C - origin).cast<float>(),
+            {},   {}};
         ctx.scenes = cache.acquire(ctx.candidates);
-        for (int c : ctx.candidates) ctx.view_centres.push_back(cameras[c].toCamera(view.C));
+        for (int c : ctx.candidates) {
+            ctx.view_centres.push_back(cameras[c].toCamera(view.C));
+            ctx.windows.emplace_back(ctx.origin_f, centres[c], axes[c]);
+        }
         return ctx;
     }
 
@@ -397,8 +400,7 @@ struct RayRenderer::Impl {
         const Vec3f df = d.cast<float>();
         active.clear();
         for (int slot : slots) {
-            const int c = ctx.candidates[slot];
-            const float w = settings.blend.window.weight(ctx.origin_f, df, centres[c], axes[c]);
+            const float w = settings.blend.window.weight(ctx.windows[slot], df);
             if (w > 0) active.push_back({w, slot});
         }
         std::sort(active.begin(), active.end(), [&](const auto& a, const auto& b) {

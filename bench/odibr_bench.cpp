@@ -124,6 +124,7 @@ BENCHMARK(BM_BuildSurfels)->Unit(benchmark::kMillisecond)->UseRealTime()->MinTim
 void BM_SceneBuild(benchmark::State& state) {
     const std::vector<Camera> all = sample().light_field->cameras();
     RenderStats stats;
+    const double cpu_start = cpuSeconds();
     ProcessCpu cpu(state);
     for (auto _ : state) {
         RayRenderer renderer(sample().light_field, raySettings(3));
@@ -131,6 +132,10 @@ void BM_SceneBuild(benchmark::State& state) {
         stats = renderer.stats();
     }
     cpu.stop();
+    // The rate two fully used cores would reach at this CPU cost: steadier than wall time on a
+    // shared machine.
+    const double cpu_per_build = (cpuSeconds() - cpu_start) / double(state.iterations());
+    state.counters["surfels/s_2cores"] = 2.0 * double(stats.surfels) / cpu_per_build;
     state.counters["scenes"] = double(stats.scene_builds);
     state.counters["surfels/s"] =
         benchmark::Counter(double(stats.surfels), benchmark::Counter::kIsIterationInvariantRate);

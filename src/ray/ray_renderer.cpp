@@ -508,12 +508,17 @@ struct RayRenderer::Impl {
         // crosses (neighbouring discs overlap, and on a slanted or curved surface one of them may
         // lie in front of the pixel's own).
         const Vec3f df = d.cast<float>();
-        const int reach = discReach(flags);
+        // Pixels whose centre lies within the disc radius of the point, along both axes.
+        const double reach = discReachPixels(flags);
+        const int x0 = std::max(0, int(std::ceil(px->x() - 0.5 - reach)));
+        const int x1 = std::min(cam.width - 1, int(std::floor(px->x() - 0.5 + reach)));
+        const int y0 = std::max(0, int(std::ceil(px->y() - 0.5 - reach)));
+        const int y1 = std::min(cam.height - 1, int(std::floor(px->y() - 0.5 + reach)));
         float t_first = std::numeric_limits<float>::infinity();
         std::uint32_t first = kNoSurfel;
-        for (int ny = std::max(0, y - reach); ny <= std::min(cam.height - 1, y + reach); ++ny) {
+        for (int ny = y0; ny <= y1; ++ny) {
             const std::uint32_t* row = &surfels.surfel_of_pixel[std::size_t(ny) * cam.width];
-            for (int nx = std::max(0, x - reach); nx <= std::min(cam.width - 1, x + reach); ++nx) {
+            for (int nx = x0; nx <= x1; ++nx) {
                 const std::uint32_t s = row[nx];
                 if (s == kNoSurfel) continue;
                 const Vec3f n = surfels.normal(s);

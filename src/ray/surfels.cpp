@@ -237,14 +237,14 @@ SurfelSet buildSurfels(const View& view, const Vec3d& origin, const SurfelSettin
             const std::uint32_t pixel = std::uint32_t(y) * std::uint32_t(w) + std::uint32_t(x);
             std::memcpy(&nn[3], &pixel, sizeof pixel);
             set.surfel_of_pixel[pixel] = slot;
-            // The disc's reach after the cuts above: the pixels at Chebyshev distance k whose area
-            // it may cover, its radius in pixel pitches being at least k − 1/2. For a lookup of
-            // the discs a ray may meet within a pixel.
+            // The disc's radius after the cuts above in pixel pitches (the fronto-parallel
+            // footprint's circumradius is half a diagonal), for a lookup of the discs a ray may
+            // meet near a pixel.
             const double pitches =
                 radius / std::max(fronto ? fronto_radius : radius, 1e-30) * std::sqrt(0.5);
-            const double final_reach = std::floor(pitches + 0.5);
+            const int half_pitches = int(std::ceil(2 * pitches));
             set.pixel_flags[pixel] =
-                std::uint8_t(std::clamp(int(final_reach), 1, kMaxDiscReach) << kDiscReachShift);
+                std::uint8_t(std::clamp(half_pitches, 1, kMaxDiscReach) << kDiscReachShift);
             if (touchesDepthEdge(view.depth, x, y, settings.edge_threshold)) {
                 set.pixel_flags[pixel] |= kEdgePixel;
             }

@@ -27,12 +27,13 @@ enum PixelFlag : std::uint8_t {
     // pixel: one smooth surface, which a sample there may interpolate without checking depths.
     kSmoothBlock = 2,
 };
-// Bits 2–3: how many pixels from its own the pixel's disc reaches (1 to kMaxDiscReach; more
-// is recorded as kMaxDiscReach), 0 for a pixel without a disc.
+// Bits 2–4: the pixel's disc radius in half pixel pitches, rounded up (1 to kMaxDiscReach; more
+// is recorded as kMaxDiscReach), 0 for a pixel without a disc: how far from its own pixel centre,
+// across the image, the disc may cover a ray.
 constexpr int kDiscReachShift = 2;
-constexpr int kMaxDiscReach = 3;
-[[nodiscard]] inline int discReach(std::uint8_t flags) {
-    return (flags >> kDiscReachShift) & 3;
+constexpr int kMaxDiscReach = 7;
+[[nodiscard]] inline double discReachPixels(std::uint8_t flags) {
+    return 0.5 * ((flags >> kDiscReachShift) & 7);
 }
 
 constexpr std::uint32_t kNoSurfel = 0xFFFFFFFFu;

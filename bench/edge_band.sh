@@ -15,32 +15,14 @@ source "$(dirname "$0")/script_setup.sh"
 reps=${REPS:-3}
 TIMEFORMAT='%R %U %S'
 
-# run LF NAME: the alternating renders of one light field, then eval; writes NAME_*.json/.time
-run() {
-  local lf=$1 name=$2
-  # Untimed first: the view-dependent screening (and any analysis) lands in the cache.
-  "$odibr" render "$lf" --views "$lf/gt/cameras.json" --out "$work/${name}_warm" > /dev/null
-  for rep in $(seq "$reps"); do
-    for s in 1 2; do
-      rm -rf "$work/${name}_$s"
-      { time "$odibr" render "$lf" --views "$lf/gt/cameras.json" --out "$work/${name}_$s" \
-          --edge-subdivision "$s" > /dev/null; } 2>> "$work/${name}_$s.time"
-      cp "$work/${name}_$s/report.json" "$work/${name}_${s}_report_$rep.json"
-    done
-  done
-  for s in 1 2; do
-    "$odibr" eval "$work/${name}_$s" "$lf/gt" --json "$work/${name}_$s.json" > /dev/null
-  done
-}
-
 sets=()
 classroom=$root/../shared/data/classroom_ico42_256
 if [[ -f $classroom/cameras.json ]]; then
-  run "$classroom" classroom
+  alternating_renders "$classroom" classroom "1=--edge-subdivision 1" "2=--edge-subdivision 2"
   sets+=(classroom)
 fi
 "$odibr" synth --scene thin --rig icosphere:2:0.4 --res 256 --fov 100 --out "$work/thin_lf" > /dev/null
-run "$work/thin_lf" thin
+alternating_renders "$work/thin_lf" thin "1=--edge-subdivision 1" "2=--edge-subdivision 2"
 sets+=(thin)
 
 python3 - "$work" "$out/edge_band.md" "$reps" "${sets[@]}" <<'PY'

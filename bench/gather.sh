@@ -16,36 +16,15 @@ out_default=bench-results/gather
 source "$(dirname "$0")/script_setup.sh"
 reps=${REPS:-3}
 TIMEFORMAT='%R %U %S'
-modes=(exact fast)
-
-# run LF NAME: the alternating renders of one light field, then eval; writes NAME_* files
-run() {
-  local lf=$1 name=$2
-  # Untimed first: the view-dependent screening lands in the cache, as on any later run.
-  "$odibr" render "$lf" --views "$lf/gt/cameras.json" --out "$work/${name}_warm" > /dev/null
-  for rep in $(seq "$reps"); do
-    for mode in "${modes[@]}"; do
-      local flag=()
-      [[ $mode = exact ]] && flag=(--exact)
-      rm -rf "$work/${name}_$mode"
-      { time "$odibr" render "$lf" --views "$lf/gt/cameras.json" --out "$work/${name}_$mode" \
-          "${flag[@]}" > /dev/null; } 2>> "$work/${name}_$mode.time"
-      cp "$work/${name}_$mode/report.json" "$work/${name}_${mode}_report_$rep.json"
-    done
-  done
-  for mode in "${modes[@]}"; do
-    "$odibr" eval "$work/${name}_$mode" "$lf/gt" --json "$work/${name}_$mode.json" > /dev/null
-  done
-}
 
 sets=()
 classroom=$root/../shared/data/classroom_ico42_256
 if [[ -f $classroom/cameras.json ]]; then
-  run "$classroom" classroom
+  alternating_renders "$classroom" classroom exact=--exact fast=
   sets+=(classroom)
 fi
 "$odibr" synth --scene room --rig icosphere:2:0.4 --res 256 --fov 110 --out "$work/room_lf" > /dev/null
-run "$work/room_lf" room
+alternating_renders "$work/room_lf" room exact=--exact fast=
 sets+=(room)
 
 scale_md=""

@@ -48,15 +48,18 @@ struct TraceCounts {
     std::size_t gathered = 0;     // hits taken from a camera's depth map instead
 };
 
-// The strongest cameras of a ray that are always traced; when their first hits agree, the other
-// active cameras are gathered at that surface. Two, so that one camera's hit is confirmed by
-// another's before the rest are taken from their depth maps.
-constexpr std::size_t kTracedCameras = 2;
+// The strongest cameras of a ray that are always traced before the other active cameras are
+// gathered at the surface they found. One: the strongest camera sits nearest the ray, and sees
+// what the view sees but for silhouettes.
+constexpr std::size_t kTracedCameras = 1;
+// In the depth-edge band, where the cameras' silhouettes differ, a second camera confirms the
+// strongest one's hit before the others are gathered there (classroom: psnr_edge 34.98 → 35.00).
+constexpr std::size_t kTracedCamerasInEdgeBand = 2;
 
 // On own-hit rays the cameras are traced in weight order until those left to gather hold at most
-// this share of the ray's window weight (classroom: psnr_edge within 0.16 dB of tracing all,
-// psnr_valid within 0.03).
-constexpr float kOwnHitGatheredShare = 0.3f;
+// this share of the ray's window weight (classroom: psnr_edge 35.00 against 35.03 tracing all;
+// at 0.3 it is 34.98).
+constexpr float kOwnHitGatheredShare = 0.15f;
 
 // How far past its image, in pixels, a camera's border discs may reach.
 constexpr double kBorderReach = 2.0;
@@ -331,6 +334,7 @@ struct RayRenderer::Impl {
         Vec3f origin_f;                                          // the view centre, rebased
         std::vector<Vec3d> view_centres;        // the view centre in each candidate's camera frame
         std::vector<WindowFromCentre> windows;  // each candidate's window from the view centre
+        std::size_t traced_cameras = kTracedCameras;  // traced before the others are gathered
     };
 
     ViewContext begin(const Camera& view) const {
@@ -439,8 +443,8 @@ struct RayRenderer::Impl {
         for (const ActiveCamera& a : active) untraced += a.weight;
         const float gathered_share = own_hits ? kOwnHitGatheredShare * untraced : untraced;
         std::size_t next = 0;
-        while (next < active.size() && (settings.exact || next < kTracedCameras || hits.empty() ||
-                                        untraced > gathered_share)) {
+        while (next < active.size() && (settings.exact || next < ctx.traced_cameras ||
+                                        hits.empty() || untraced > gathered_share)) {
             untraced -= active[next].weight;
             trace(active[next++]);
         }
@@ -744,7 +748,8 @@ void RayRenderer::Impl::subpixelEdgePass(const Camera& view, Film& film,
     const Camera fine = subdivided(view, s);
     const int fine_width = fine.width;
     const std::vector<std::uint8_t> fine_mask = subpixelMask(band, view.width, fine);
-    const ViewContext fine_ctx = begin(fine);
+    ViewContext fine_ctx = begin(fine);
+    fine_ctx.traced_cameras = kTracedCamerasInEdgeBand;
     Film sub = centrePass(fine_ctx, &fine_mask);
     fillOutsideMask(sub.depth, fine_mask, film.depth, s);
     // A view pixel keeps at least n × n stratified rays: ⌈n / s⌉ per axis in each sub-pixel.

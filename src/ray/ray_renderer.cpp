@@ -442,9 +442,16 @@ struct RayRenderer::Impl {
         float untraced = 0;
         for (const ActiveCamera& a : active) untraced += a.weight;
         const float gathered_share = own_hits ? kOwnHitGatheredShare * untraced : untraced;
+        // A first hit beside a depth edge of its camera may have missed a thin or near surface
+        // that the next camera sees: then that one is traced too.
+        const auto besideEdge = [&](const CameraHit& h) {
+            const SurfelSet& surfels = ctx.scenes[h.slot]->surfels();
+            return (surfels.pixel_flags[surfels.pixel(h.surfel)] & kEdgePixel) != 0;
+        };
         std::size_t next = 0;
-        while (next < active.size() && (settings.exact || next < ctx.traced_cameras ||
-                                        hits.empty() || untraced > gathered_share)) {
+        while (next < active.size() &&
+               (settings.exact || next < ctx.traced_cameras || hits.empty() ||
+                untraced > gathered_share || (next < 2 && besideEdge(hits.front())))) {
             untraced -= active[next].weight;
             trace(active[next++]);
         }

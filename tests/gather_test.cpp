@@ -88,9 +88,8 @@ TEST(GatheredHits, EqualTheExactTracesWithoutOcclusionEdges) {
     // A gathered hit is the disc a trace meets first. Where coplanar discs of one camera tie
     // along the ray, the trace and the gather may each take another of them: the same point, but
     // another disc's radius in the detail weight; and on the view's border rows a disc met at its
-    // rim by one may be missed by the other. Measured: 234 of 4096 pixels differ by more than
-    // 1e-5, at most by 0.0027 (0.7 of an 8-bit step); depth by more than 1e-5 at 6 border pixels,
-    // at most 3.1e-4. (Taking each pixel's own disc instead costs up to 0.2 dB on the classroom.)
+    // rim by one may be missed by the other. Measured: 222 of 4096 pixels differ by more than
+    // 1e-5, at most by 0.0027 (0.7 of an 8-bit step); depth by at most 9.5e-5, on border pixels. (Taking each pixel's own disc instead costs up to 0.2 dB on the classroom.)
     std::size_t differing = 0;
     for (std::size_t p = 0; p < fast.film.holes.size(); ++p) {
         for (int k = 0; k < 3; ++k) {
@@ -137,7 +136,7 @@ TEST(GatheredHits, StayCloseToTheExactTracesAcrossOcclusionEdges) {
         }
     }
     EXPECT_GT(edge_pixels, 100u);  // the ball and the post are in view
-    // Measured 76.7 dB.
+    // Measured 77.0 dB.
     EXPECT_GE(psnr8(fast.film.rgb, exact.film.rgb, exact.film.holes), 60.0);
 }
 

@@ -12,8 +12,6 @@
 set -euo pipefail
 out_default=bench-results/edge_band
 source "$(dirname "$0")/script_setup.sh"
-reps=${REPS:-3}
-TIMEFORMAT='%R %U %S'
 
 sets=()
 classroom=$root/../shared/data/classroom_ico42_256

@@ -20,7 +20,6 @@ source "$(dirname "$0")/script_setup.sh"
 small=${SMALL:-2}
 large=${LARGE:-6}
 node_cores=${NODE_CORES:-64}
-TIMEFORMAT='%R %U %S'
 
 "$odibr" synth --scene room --rig icosphere:2:0.9 --res 512 --fov 110 --samples 1 --gt none \
   --out "$work/room" > /dev/null

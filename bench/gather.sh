@@ -14,8 +14,6 @@
 set -euo pipefail
 out_default=bench-results/gather
 source "$(dirname "$0")/script_setup.sh"
-reps=${REPS:-3}
-TIMEFORMAT='%R %U %S'
 
 sets=()
 classroom=$root/../shared/data/classroom_ico42_256

@@ -1,7 +1,8 @@
 # Sourced by the bench scripts, after `set -euo pipefail` and with out_default set: the
 # repository root, the build folder ($BUILD, default build) with odibr built when missing, the
-# output folder (the script's first argument, else out_default; created, made absolute) and a
-# work folder removed on exit, which also holds the view-dependent cache of the run.
+# output folder (the script's first argument, else out_default; created, made absolute), a
+# work folder removed on exit, which also holds the view-dependent cache of the run, the renders
+# per setting of alternating_renders ($REPS, default 3) and `time`'s format (wall, user, system).
 root=$(cd "$(dirname "$0")/.." && pwd)
 build=${BUILD:-build}
 [[ $build = /* ]] || build="$root/$build"
@@ -13,6 +14,8 @@ out=$(cd "$out" && pwd)
 work=$(mktemp -d)
 trap 'rm -rf "$work"' EXIT
 export ODIBR_CACHE_DIR=$work/cache
+reps=${REPS:-3}
+TIMEFORMAT='%R %U %S'
 
 # alternating_renders LF NAME LABEL=ARGS...: renders LF's gt views once untimed (the screening
 # lands in the cache), then once per LABEL with its ARGS (words), REPS times, alternating; each

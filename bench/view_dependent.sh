@@ -19,7 +19,6 @@ lf=$work/mirror
 cameras=$(grep -c '"Name"' "$lf/cameras.json")
 
 # Wall and CPU seconds of a command, from bash's own timer.
-TIMEFORMAT='%R %U %S'
 seconds() { { time "$@" > /dev/null; } 2> "$work/time"; read -r real _ < "$work/time"; echo "$real"; }
 cpu_seconds() {
   { time "$@" > /dev/null; } 2> "$work/time"

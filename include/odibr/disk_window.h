@@ -89,12 +89,9 @@ struct DiskWindow {
     }
     // The weight of a unit direction d from the window's centre (WindowFromCentre).
     [[nodiscard]] float weight(const WindowFromCentre& window, const Vec3f& d) const {
+        // The square root only for lines inside the disk, where the fall-off needs rho.
         const float rho2 = window.squaredDistance(d), r = float(radius);
-        if (!(rho2 <= r * r)) return 0.0f;
-        if (falloff == Falloff::Linear) return r > 0 ? 1.0f - std::sqrt(rho2) / r : 1.0f;
-        if (rho2 == 0) return 1.0f;
-        const float sigma = r / 3.0f;
-        return std::exp(-rho2 / (2.0f * sigma * sigma));
+        return rho2 <= r * r ? falloffWeight<float>(falloff, std::sqrt(rho2), r) : 0.0f;
     }
 };
 

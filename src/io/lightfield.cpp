@@ -3,9 +3,11 @@
 #include <tbb/parallel_for.h>
 
 #include <algorithm>
+#include <array>
 #include <cmath>
 #include <exception>
 #include <limits>
+#include <mutex>
 
 #include "odibr/error.h"
 #include "odibr/image_io.h"
@@ -90,6 +92,22 @@ std::vector<std::uint32_t> levelsOf(const fs::path& file, const StoredImage& sto
     return levels;
 }
 
+// The linear value of every sRGB code of a bit depth, made once per process (loads run in
+// parallel): the values srgbToLinear gives per sample, without a pow per sample.
+const std::vector<float>& srgbDecodeTable(int bits) {
+    static std::array<std::once_flag, 17> made;
+    static std::array<std::vector<float>, 17> tables;
+    std::call_once(made[bits], [bits] {
+        const float scale = 1.0f / float((1u << bits) - 1);
+        std::vector<float>& table = tables[bits];
+        table.resize(std::size_t(1) << bits);
+        for (std::size_t code = 0; code < table.size(); ++code) {
+            table[code] = srgbToLinear(float(code) * scale);
+        }
+    });
+    return tables[bits];
+}
+
 fs::path firstExisting(const fs::path& dir, const std::vector<std::string>& candidates) {
     for (const auto& name : candidates) {
         if (fs::exists(dir / name)) return dir / name;
@@ -164,12 +182,7 @@ Image loadColor(const fs::path& file, const CameraEntry& entry, std::size_t fram
     } else {
         // Rescale from the declared code to [0, 1], then decode sRGB.
         const auto levels = levelsOf(file, stored, entry, bits, "BitDepthColor", used);
-        const float scale = 1.0f / float((1u << bits) - 1);
-        // One decode per code, not per sample: the same values, without a pow per sample.
-        std::vector<float> linear(std::size_t(1) << bits);
-        for (std::size_t code = 0; code < linear.size(); ++code) {
-            linear[code] = srgbToLinear(float(code) * scale);
-        }
+        const std::vector<float>& linear = srgbDecodeTable(bits);
         for (std::size_t i = 0; i < levels.size(); ++i) values[i] = linear[levels[i]];
     }
     Image rgb(in.width, in.height, 3);

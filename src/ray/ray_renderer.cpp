@@ -439,9 +439,11 @@ struct RayRenderer::Impl {
         // Traced: the strongest cameras, any after them until one hits and, on own-hit rays (where
         // cameras disagree about silhouettes, which a depth map cannot tell), all but a small
         // share of the window weight. The others are gathered at the nearest surface found.
-        float untraced = 0;
-        for (const ActiveCamera& a : active) untraced += a.weight;
-        const float gathered_share = own_hits ? kOwnHitGatheredShare * untraced : untraced;
+        float untraced = 0;  // own-hit rays: the window weight not traced yet
+        if (own_hits) {
+            for (const ActiveCamera& a : active) untraced += a.weight;
+        }
+        const float gathered_share = kOwnHitGatheredShare * untraced;
         // A first hit beside a depth edge of its camera may have missed a thin or near surface
         // that the next camera sees: then that one is traced too.
         const auto besideEdge = [&](const CameraHit& h) {
@@ -449,16 +451,16 @@ struct RayRenderer::Impl {
             return (surfels.pixel_flags[surfels.pixel(h.surfel)] & kEdgePixel) != 0;
         };
         std::size_t next = 0;
-        while (next < active.size() &&
-               (settings.exact || next < ctx.traced_cameras || hits.empty() ||
-                untraced > gathered_share || (next < 2 && besideEdge(hits.front())))) {
+        while (next < active.size() && (settings.exact || next < ctx.traced_cameras ||
+                                        hits.empty() || (own_hits && untraced > gathered_share) ||
+                                        (next < 2 && besideEdge(hits.front())))) {
             untraced -= active[next].weight;
             trace(active[next++]);
         }
         const float t_found = t_min;
         for (; next < active.size(); ++next) {
             CameraHit hit;
-            switch (gatherHit(ctx, active[next], d, t_found, own_hits, hit)) {
+            switch (gatherHit(ctx, active[next], d, df, t_found, own_hits, hit)) {
                 case Gathered::Hit:
                     hits.push_back(hit);
                     t_min = std::min(t_min, hit.t);
@@ -482,9 +484,9 @@ struct RayRenderer::Impl {
                    hits.end());
     }
 
-    // An active camera's first hit on the view ray d, taken from its depth map instead of its
-    // scene, given the nearest surface point the traced cameras found at t. The point projects
-    // into the camera onto a pixel that
+    // An active camera's first hit on the view ray d (df in float), taken from its depth map
+    // instead of its scene, given the nearest surface point the traced cameras found at t. The
+    // point projects into the camera onto a pixel that
     //   - sees that same surface and touches no depth edge: the ray meets that pixel's disc
     //     (discs cover their pixel's footprint) and nothing of this camera in front of it;
     //   - lies outside the image, has no depth, or sees a nearer surface (the point is hidden
@@ -495,8 +497,8 @@ struct RayRenderer::Impl {
     //   - touches a depth edge: the camera's discs there are cut to the edge, so only a trace
     //     tells whether the ray meets one.
     enum class Gathered { Hit, Miss, Unknown };
-    Gathered gatherHit(const ViewContext& ctx, const ActiveCamera& a, const Vec3d& d, float t,
-                       bool own_hits, CameraHit& out) const {
+    Gathered gatherHit(const ViewContext& ctx, const ActiveCamera& a, const Vec3d& d,
+                       const Vec3f& df, float t, bool own_hits, CameraHit& out) const {
         const int c = ctx.candidates[a.slot];
         const Camera& cam = cameras[c];
         const Vec3d p = ctx.view_centres[a.slot] + double(t) * (cam.R_wc.transpose() * d);
@@ -518,7 +520,6 @@ struct RayRenderer::Impl {
         // The disc a trace would meet first: the nearest of those within reach that the ray
         // crosses (neighbouring discs overlap, and on a slanted or curved surface one of them may
         // lie in front of the pixel's own).
-        const Vec3f df = d.cast<float>();
         // Pixels whose centre lies within the disc radius of the point, along both axes.
         const double reach = discReachPixels(flags);
         const int x0 = std::max(0, int(std::ceil(px->x() - 0.5 - reach)));

@@ -214,8 +214,12 @@ SurfelSet buildSurfels(const View& view, const Vec3d& origin, const SurfelSettin
             // across a depth edge, which would grow the near surface over the far one: toward
             // a neighbour it stops halfway (where the edge lies), before farther pixels just
             // short of their rays.
-            const int reach = int(std::ceil(
-                radius / std::max(fronto ? fronto_radius : radius, 1e-30) * std::sqrt(0.5)));
+            // The disc's radius in pixel pitches (the fronto-parallel footprint's circumradius is
+            // half a diagonal).
+            const auto pitches = [&] {
+                return radius / std::max(fronto ? fronto_radius : radius, 1e-30) * std::sqrt(0.5);
+            };
+            const int reach = int(std::ceil(pitches()));
             const double plane = p.dot(normal);
             geometry.forEachBeyondEdge(
                 x, y, reach, on_surface ? &normal : nullptr, plane, settings.edge_threshold,
@@ -237,12 +241,8 @@ SurfelSet buildSurfels(const View& view, const Vec3d& origin, const SurfelSettin
             const std::uint32_t pixel = std::uint32_t(y) * std::uint32_t(w) + std::uint32_t(x);
             std::memcpy(&nn[3], &pixel, sizeof pixel);
             set.surfel_of_pixel[pixel] = slot;
-            // The disc's radius after the cuts above in pixel pitches (the fronto-parallel
-            // footprint's circumradius is half a diagonal), for a lookup of the discs a ray may
-            // meet near a pixel.
-            const double pitches =
-                radius / std::max(fronto ? fronto_radius : radius, 1e-30) * std::sqrt(0.5);
-            const int half_pitches = int(std::ceil(2 * pitches));
+            // After the cuts above, for a lookup of the discs a ray may meet near a pixel.
+            const int half_pitches = int(std::ceil(2 * pitches()));
             set.pixel_flags[pixel] =
                 std::uint8_t(std::clamp(half_pitches, 1, kMaxDiscReach) << kDiscReachShift);
             if (touchesDepthEdge(view.depth, x, y, settings.edge_threshold)) {

@@ -57,6 +57,10 @@ set_target_properties(odibr_lib PROPERTIES
   VERSION ${PROJECT_VERSION}
   SOVERSION ${PROJECT_VERSION_MAJOR}.${PROJECT_VERSION_MINOR})
 target_compile_options(odibr_lib PRIVATE $<$<CXX_COMPILER_ID:GNU>:-fno-semantic-interposition>)
+# odibr never traps on floating-point exceptions: without trapping semantics GCC vectorises the
+# per-ray window loop (its comparisons); the values computed are the same.
+set_source_files_properties(src/window/disk_window.cpp PROPERTIES COMPILE_OPTIONS
+                            $<$<CXX_COMPILER_ID:GNU,Clang>:-fno-trapping-math>)
 # Optional: extension jobs share their views across MPI ranks when MPI is installed.
 find_package(MPI COMPONENTS CXX QUIET)
 if(MPI_CXX_FOUND)

@@ -146,6 +146,46 @@ TEST(HardCases, DiskWindowFromAFixedCentreWeighsAsLineByLine) {
     }
 }
 
+// The batched windows give each window's own squared distance (to the last bits: the same
+// operations in the same order), planar and omnidirectional mixed, lines against a camera's way
+// included.
+TEST(HardCases, BatchedWindowsEqualEachWindowExactly) {
+    std::mt19937 rng(11);
+    std::normal_distribution<float> n(0, 1);
+    const Vec3f O(n(rng), n(rng), n(rng));
+    std::vector<WindowFromCentre> windows;
+    WindowsFromCentre batch;
+    for (int i = 0; i < 23; ++i) {
+        const Vec3f C = O + 0.5f * Vec3f(n(rng), n(rng), n(rng));
+        const Vec3f a =
+            i % 7 == 3 ? Vec3f(Vec3f::Zero()) : Vec3f(n(rng), n(rng), n(rng)).normalized();
+        windows.emplace_back(O, C, a);
+        batch.add(windows.back());
+    }
+    ASSERT_EQ(batch.size(), windows.size());
+    std::vector<float> out(windows.size());
+    int inside = 0, against = 0;
+    for (int k = 0; k < 500; ++k) {
+        const Vec3f d = Vec3f(n(rng), n(rng), n(rng)).normalized();
+        batch.squaredDistances(d, out.data());
+        for (std::size_t i = 0; i < windows.size(); ++i) {
+            const float expected = windows[i].squaredDistance(d);
+            if (std::isinf(expected)) {
+                EXPECT_TRUE(std::isinf(out[i])) << "window " << i;
+            } else {
+                EXPECT_FLOAT_EQ(out[i], expected) << "window " << i;
+            }
+            inside += expected < 0.36f;
+            against += std::isinf(expected);
+        }
+    }
+    // Both kinds of line occur.
+    EXPECT_GT(inside, 100);
+    EXPECT_GT(against, 1000);
+    batch.clear();
+    EXPECT_EQ(batch.size(), 0u);
+}
+
 // The cones the ray renderer culls tiles with hold every ray of the tile, across the seam and
 // at the poles (angles within 1e-9 rad).
 TEST(HardCases, EquirectangularTileConesHoldTheirRays) {

@@ -15,6 +15,7 @@
 #include <limits>
 #include <optional>
 #include <string>
+#include <utility>
 #include <vector>
 
 #include "odibr/camera.h"
@@ -73,9 +74,25 @@ class WindowFromCentre {
     }
 
   private:
+    friend class WindowsFromCentre;
     Vec3f m_to_centre, m_axis;
     float m_axis_offset;
     bool m_omni;
+};
+
+// Several cameras' windows from one centre, stored by component so that squaredDistances() runs
+// as one loop the compiler vectorises; the same values as each WindowFromCentre's.
+class WindowsFromCentre {
+  public:
+    void clear();
+    void add(const WindowFromCentre& window);
+    [[nodiscard]] std::size_t size() const { return m_offset.size(); }
+    // rho² of every window, in the order added, into out[0 .. size()).
+    void squaredDistances(const Vec3f& d, float* out) const;
+
+  private:
+    std::vector<float> m_tx, m_ty, m_tz, m_ax, m_ay, m_az, m_offset;
+    std::vector<std::pair<std::size_t, WindowFromCentre>> m_omni;  // their own rule
 };
 
 struct DiskWindow {
@@ -89,8 +106,12 @@ struct DiskWindow {
     }
     // The weight of a unit direction d from the window's centre (WindowFromCentre).
     [[nodiscard]] float weight(const WindowFromCentre& window, const Vec3f& d) const {
+        return weightOfSquared(window.squaredDistance(d));
+    }
+    // The weight at rho² (WindowFromCentre::squaredDistance).
+    [[nodiscard]] float weightOfSquared(float rho2) const {
         // The square root only for lines inside the disk, where the fall-off needs rho.
-        const float rho2 = window.squaredDistance(d), r = float(radius);
+        const float r = float(radius);
         return rho2 <= r * r ? falloffWeight<float>(falloff, std::sqrt(rho2), r) : 0.0f;
     }
 };

@@ -38,6 +38,7 @@ constexpr float kMinRelativeWeight = 0.1f;
 struct ActiveCamera {
     float weight;
     int slot;  // index into the view's scene list
+    int rank;  // the camera's place in name order, which breaks ties between equal weights
 };
 
 // Counted by one tile, added to the renderer's totals once the tile is done.
@@ -335,24 +336,46 @@ struct RayRenderer::Impl {
         std::vector<Vec3d> view_centres;        // the view centre in each candidate's camera frame
         std::vector<WindowFromCentre> windows;  // each candidate's window from the view centre
         std::size_t traced_cameras = kTracedCameras;  // traced before the others are gathered
+        // Per row, where a pixel's angle depends on its row only (equirectangular views).
+        std::vector<double> row_pixel_angles;
+
+        [[nodiscard]] double pixelAngleAt(int x, int y) const {
+            return row_pixel_angles.empty() ? pixelAngle(view, x, y) : row_pixel_angles[y];
+        }
+    };
+
+    // The cameras some ray of a tile may activate: indices into the view's scene list, and
+    // their windows (aligned).
+    struct TileCameras {
+        std::vector<int> slots;
+        std::vector<int> ranks;  // name_rank
+        WindowsFromCentre windows;
     };
 
     ViewContext begin(const Camera& view) const {
-        ViewContext ctx{
-            view, camerasWithinWindow(viewCone(view), cameras, settings.blend.window.radius),
-            {},   (view.C - origin).cast<float>(),
-            {},   {}};
+        ViewContext ctx{view,
+                        camerasWithinWindow(viewCone(view), cameras, settings.blend.window.radius),
+                        {},
+                        (view.C - origin).cast<float>(),
+                        {},
+                        {},
+                        kTracedCameras,
+                        {}};
         ctx.scenes = cache.acquire(ctx.candidates);
         for (int c : ctx.candidates) {
             ctx.view_centres.push_back(cameras[c].toCamera(view.C));
             ctx.windows.emplace_back(ctx.origin_f, centres[c], axes[c]);
         }
+        if (view.projection == Projection::Equirectangular) {
+            for (int y = 0; y < view.height; ++y)
+                ctx.row_pixel_angles.push_back(pixelAngle(view, 0, y));
+        }
         return ctx;
     }
 
-    // Calls per_pixel(x, y, slots, counts) for every pixel (that `mask` marks, when given), in
-    // parallel over tiles; `slots` are the tile's candidate cameras as indices into the view's
-    // scene list, `counts` the tile's. Tiles without a marked pixel are skipped whole.
+    // Calls per_pixel(x, y, tile, counts) for every pixel (that `mask` marks, when given), in
+    // parallel over tiles, with the tile's candidate cameras and counts. Tiles without a marked
+    // pixel are skipped whole.
     template <typename PerPixel>
     void forEachPixel(const ViewContext& ctx, const std::vector<std::uint8_t>* mask,
                       PerPixel&& per_pixel) const {
@@ -362,25 +385,31 @@ struct RayRenderer::Impl {
         const auto marked = [&](int x, int y) {
             return !mask || (*mask)[std::size_t(y) * view.width + x];
         };
-        tbb::parallel_for(0, tiles_x * tiles_y, [&](int tile) {
+        tbb::parallel_for(0, tiles_x * tiles_y, [&](int tile_index) {
             throwIfInterrupted();  // an exception cancels the remaining tiles
-            const int x0 = (tile % tiles_x) * ts, y0 = (tile / tiles_x) * ts;
+            const int x0 = (tile_index % tiles_x) * ts, y0 = (tile_index / tiles_x) * ts;
             const int x1 = std::min(x0 + ts, view.width), y1 = std::min(y0 + ts, view.height);
             bool any = !mask;
             for (int y = y0; y < y1 && !any; ++y) {
                 for (int x = x0; x < x1 && !any; ++x) any = marked(x, y);
             }
             if (!any) return;
-            std::vector<int> slots;
+            thread_local TileCameras tile;
+            tile.slots.clear();
+            tile.ranks.clear();
+            tile.windows.clear();
             for (int c : camerasWithinWindow(pixelRegionCone(view, x0, y0, x1, y1), cameras,
                                              settings.blend.window.radius, &ctx.candidates)) {
-                slots.push_back(int(std::find(ctx.candidates.begin(), ctx.candidates.end(), c) -
-                                    ctx.candidates.begin()));
+                const int slot = int(std::find(ctx.candidates.begin(), ctx.candidates.end(), c) -
+                                     ctx.candidates.begin());
+                tile.slots.push_back(slot);
+                tile.ranks.push_back(name_rank[c]);
+                tile.windows.add(ctx.windows[slot]);
             }
             TraceCounts counts;
             for (int y = y0; y < y1; ++y) {
                 for (int x = x0; x < x1; ++x) {
-                    if (marked(x, y)) per_pixel(x, y, slots, counts);
+                    if (marked(x, y)) per_pixel(x, y, tile, counts);
                 }
             }
             rays.fetch_add(counts.rays, std::memory_order_relaxed);
@@ -397,27 +426,30 @@ struct RayRenderer::Impl {
     // Unless the settings ask for exact traces, only the strongest cameras are traced and the
     // others' hits are gathered at the surface they found (gatherHit), each traced after all
     // where its depth map cannot tell.
-    void traceRay(const ViewContext& ctx, const std::vector<int>& slots, const Vec2d& px, Vec3d& d,
+    void traceRay(const ViewContext& ctx, const TileCameras& tile, const Vec2d& px, Vec3d& d,
                   std::vector<CameraHit>& hits, TraceCounts& counts, bool own_hits = false) const {
         thread_local std::vector<ActiveCamera> active;
+        thread_local std::vector<float> squared_distances;
         d = ctx.view.rayDirection(px);
         const Vec3f df = d.cast<float>();
+        squared_distances.resize(tile.slots.size());
+        tile.windows.squaredDistances(df, squared_distances.data());
         active.clear();
-        for (int slot : slots) {
-            const float w = settings.blend.window.weight(ctx.windows[slot], df);
-            if (w > 0) active.push_back({w, slot});
+        float strongest = 0;
+        for (std::size_t i = 0; i < tile.slots.size(); ++i) {
+            const float w = settings.blend.window.weightOfSquared(squared_distances[i]);
+            if (w > 0) active.push_back({w, tile.slots[i], tile.ranks[i]});
+            strongest = std::max(strongest, w);
         }
-        std::sort(active.begin(), active.end(), [&](const auto& a, const auto& b) {
-            return a.weight != b.weight
-                       ? a.weight > b.weight
-                       : name_rank[ctx.candidates[a.slot]] < name_rank[ctx.candidates[b.slot]];
-        });
         // Cameras far weaker than the ray's strongest change its colour little but cost a
         // full trace each.
-        if (!active.empty()) {
-            const float floor = active.front().weight * kMinRelativeWeight;
-            while (active.back().weight < floor) active.pop_back();
-        }
+        const float floor = strongest * kMinRelativeWeight;
+        active.erase(std::remove_if(active.begin(), active.end(),
+                                    [&](const ActiveCamera& a) { return a.weight < floor; }),
+                     active.end());
+        std::sort(active.begin(), active.end(), [](const ActiveCamera& a, const ActiveCamera& b) {
+            return a.weight != b.weight ? a.weight > b.weight : a.rank < b.rank;
+        });
         ++counts.rays;
         counts.camera_rays += active.size();
 
@@ -571,7 +603,7 @@ struct RayRenderer::Impl {
     struct Shaded {
         double rgb[3], flag, depth, weight;
     };
-    bool shade(const ViewContext& ctx, const std::vector<int>& slots, TraceCounts& counts,
+    bool shade(const ViewContext& ctx, const TileCameras& tile, TraceCounts& counts,
                const Vec2d& px, double pixel_angle, bool own_hits, Shaded& out) const;
     // The pixel-centre rays of a view (of the pixels `mask` marks when it is given).
     Film centrePass(const ViewContext& ctx, const std::vector<std::uint8_t>* mask) const;
@@ -667,12 +699,12 @@ Film RayRenderer::renderPixels(const Camera& view, const std::vector<std::uint8_
     return m_impl->render(view, &mask);
 }
 
-bool RayRenderer::Impl::shade(const ViewContext& ctx, const std::vector<int>& slots,
-                              TraceCounts& counts, const Vec2d& px, double pixel_angle,
-                              bool own_hits, Shaded& out) const {
+bool RayRenderer::Impl::shade(const ViewContext& ctx, const TileCameras& tile, TraceCounts& counts,
+                              const Vec2d& px, double pixel_angle, bool own_hits,
+                              Shaded& out) const {
     thread_local std::vector<CameraHit> hits;
     Vec3d d;
-    traceRay(ctx, slots, px, d, hits, counts, own_hits);
+    traceRay(ctx, tile, px, d, hits, counts, own_hits);
     if (hits.empty()) return false;
     double sum[3] = {0, 0, 0}, flag_sum = 0, t_sum = 0, w_sum = 0, colour_sum = 0;
     for (CameraHit& h : hits) {
@@ -701,10 +733,10 @@ Film RayRenderer::Impl::centrePass(const ViewContext& ctx,
     if (mask) {
         for (std::size_t p = 0; p < film.holes.size(); ++p) film.holes[p] = !(*mask)[p];
     }
-    forEachPixel(ctx, mask, [&](int x, int y, const std::vector<int>& slots, TraceCounts& counts) {
+    forEachPixel(ctx, mask, [&](int x, int y, const TileCameras& tile, TraceCounts& counts) {
         const std::size_t p = std::size_t(y) * view.width + x;
         Shaded s;
-        if (!shade(ctx, slots, counts, {x + 0.5, y + 0.5}, pixelAngle(view, x, y), false, s)) {
+        if (!shade(ctx, tile, counts, {x + 0.5, y + 0.5}, ctx.pixelAngleAt(x, y), false, s)) {
             film.holes[p] = 1;
             return;
         }
@@ -721,17 +753,17 @@ void RayRenderer::Impl::stratifiedEdgePass(const ViewContext& ctx, Film& film,
     const Camera& view = ctx.view;
     const Image centre_depth = film.depth;
     const float threshold = settings.surfels.edge_threshold;
-    forEachPixel(ctx, mask, [&](int x, int y, const std::vector<int>& slots, TraceCounts& counts) {
+    forEachPixel(ctx, mask, [&](int x, int y, const TileCameras& tile, TraceCounts& counts) {
         const std::size_t p = std::size_t(y) * view.width + x;
         if (film.holes[p] || !touchesDepthEdge(centre_depth, x, y, threshold)) return;
         // Each ray stands for its stratum: a footprint 1/n of the pixel's.
-        const double angle = pixelAngle(view, x, y) / n;
+        const double angle = ctx.pixelAngleAt(x, y) / n;
         double sum[3] = {0, 0, 0};
         int samples = 0;
         for (int j = 0; j < n; ++j) {
             for (int i = 0; i < n; ++i) {
                 Shaded s;
-                if (!shade(ctx, slots, counts, {x + (i + 0.5) / n, y + (j + 0.5) / n}, angle, true,
+                if (!shade(ctx, tile, counts, {x + (i + 0.5) / n, y + (j + 0.5) / n}, angle, true,
                            s))
                     continue;
                 for (int k = 0; k < 3; ++k) sum[k] += s.rgb[k];
@@ -813,11 +845,11 @@ std::size_t RayRenderer::traceOnly(const Camera& view) const {
         const bool planar = ctx.view.projection == Projection::Perspective;
         std::fill(film.holes.begin(), film.holes.end(), 1);
         impl.forEachPixel(
-            ctx, mask, [&](int x, int y, const std::vector<int>& slots, TraceCounts& counts) {
+            ctx, mask, [&](int x, int y, const Impl::TileCameras& tile, TraceCounts& counts) {
                 const std::size_t p = std::size_t(y) * ctx.view.width + x;
                 thread_local std::vector<CameraHit> hits;
                 Vec3d d;
-                impl.traceRay(ctx, slots, {x + 0.5, y + 0.5}, d, hits, counts);
+                impl.traceRay(ctx, tile, {x + 0.5, y + 0.5}, d, hits, counts);
                 for (const CameraHit& h : hits) {
                     const float z = h.t * float(planar ? d.dot(ctx.view.axis()) : 1.0);
                     film.depth.at(x, y) = std::max(film.depth.at(x, y), z);
@@ -830,14 +862,14 @@ std::size_t RayRenderer::traceOnly(const Camera& view) const {
     const auto trace_edges = [&](const Impl::ViewContext& ctx, const Film& film,
                                  const std::vector<std::uint8_t>* mask, int n) {
         impl.forEachPixel(
-            ctx, mask, [&](int x, int y, const std::vector<int>& slots, TraceCounts& counts) {
+            ctx, mask, [&](int x, int y, const Impl::TileCameras& tile, TraceCounts& counts) {
                 const std::size_t p = std::size_t(y) * ctx.view.width + x;
                 if (film.holes[p] || !touchesDepthEdge(film.depth, x, y, threshold)) return;
                 thread_local std::vector<CameraHit> hits;
                 Vec3d d;
                 for (int j = 0; j < n; ++j) {
                     for (int i = 0; i < n; ++i) {
-                        impl.traceRay(ctx, slots, {x + (i + 0.5) / n, y + (j + 0.5) / n}, d, hits,
+                        impl.traceRay(ctx, tile, {x + (i + 0.5) / n, y + (j + 0.5) / n}, d, hits,
                                       counts, true);
                         hit_count.fetch_add(hits.size(), std::memory_order_relaxed);
                     }

@@ -196,7 +196,7 @@ if(ODIBR_BUILD_BENCH)
 
     add_executable(odibr_bench bench/odibr_bench.cpp)
     target_compile_options(odibr_bench PRIVATE ${ODIBR_WARNINGS})
-    target_link_libraries(odibr_bench PRIVATE odibr_bench_support benchmark::benchmark)
+    target_link_libraries(odibr_bench PRIVATE odibr_bench_support benchmark::benchmark embree)
 
     add_executable(odibr_render_bench ${ODIBR_RENDER_BENCH_SOURCES})
     target_compile_options(odibr_render_bench PRIVATE ${ODIBR_WARNINGS})

@@ -1,16 +1,21 @@
 // Google Benchmark kernels of odibr's rendering path on one light field: surfel building,
-// scene builds, the first-hit queries alone, full ray renders and forward warps.
+// scene builds, the first-hit queries alone, full ray renders and forward warps; and the surfel
+// primitives Embree could trace (the renderer's oriented discs against quads, single rays against
+// packets), which is why the renderer uses discs and single rays.
 //
 // The light field is $ODIBR_BENCH_LIGHTFIELD, else data/classroom_front. The view is its first
 // ground-truth view (DIR/gt) when it has one, else a camera at the rig centre looking along
 // the first input's axis. Wall-clock time is what counts: the renderers run on every core.
 
 #include <benchmark/benchmark.h>
+#include <embree3/rtcore.h>
 
+#include <cmath>
 #include <cstdio>
 #include <cstdlib>
 #include <map>
 #include <memory>
+#include <vector>
 
 #include "data.h"
 #include "machine.h"
@@ -219,6 +224,187 @@ BENCHMARK(BM_ForwardWarp)
     ->Unit(benchmark::kMillisecond)
     ->UseRealTime()
     ->MinTime(0.5);
+
+// --- Surfel primitives -------------------------------------------------------------------------
+// The first input's surfels as Embree sees them in the renderer (oriented discs), against the
+// same discs as quads in their planes (side 2r, a filter keeping only hits within r of the centre:
+// the same first hits), traced along the view's pixel-centre rays (rays that miss the input's
+// surfels cost little and count too) one at a time, and as packets of the 2 × 2 sub-pixel rays
+// of each pixel (the most coherent packets the renderer could form: its stratified edge rays).
+
+struct PrimitiveScene {
+    RTCDevice device = nullptr;
+    RTCScene scene = nullptr;
+    ~PrimitiveScene() {
+        if (scene) rtcReleaseScene(scene);
+        if (device) rtcReleaseDevice(device);
+    }
+};
+
+const SurfelSet& primitiveSurfels() {
+    static const SurfelSet surfels =
+        buildSurfels(sample().light_field->views.front(), sample().origin);
+    return surfels;
+}
+
+// Quad corners in the disc's plane (4 per surfel, xyz + pad) and the filter that keeps a quad
+// hit only inside its disc.
+std::vector<float> discQuads(const SurfelSet& surfels) {
+    std::vector<float> corners(16 * surfels.size() + 4, 0.0f);
+    for (std::size_t i = 0; i < surfels.size(); ++i) {
+        const Vec3f n = surfels.normal(i), c = surfels.centre(i);
+        const Vec3f helper = std::abs(n.x()) < 0.9f ? Vec3f::UnitX() : Vec3f::UnitY();
+        const Vec3f u = n.cross(helper).normalized(), v = n.cross(u);
+        const float r = surfels.radius(i);
+        const float su[4] = {-1, 1, 1, -1}, sv[4] = {-1, -1, 1, 1};
+        for (int k = 0; k < 4; ++k) {
+            const Vec3f p = c + r * (su[k] * u + sv[k] * v);
+            for (int a = 0; a < 3; ++a) corners[16 * i + 4 * k + a] = p[a];
+        }
+    }
+    return corners;
+}
+
+void keepHitsInsideDisc(const RTCFilterFunctionNArguments* args) {
+    const SurfelSet& surfels = *static_cast<const SurfelSet*>(args->geometryUserPtr);
+    for (unsigned k = 0; k < args->N; ++k) {
+        if (args->valid[k] != -1) continue;
+        const unsigned prim = RTCHitN_primID(args->hit, args->N, k);
+        const float t = RTCRayN_tfar(args->ray, args->N, k);
+        const Vec3f o(RTCRayN_org_x(args->ray, args->N, k), RTCRayN_org_y(args->ray, args->N, k),
+                      RTCRayN_org_z(args->ray, args->N, k));
+        const Vec3f d(RTCRayN_dir_x(args->ray, args->N, k), RTCRayN_dir_y(args->ray, args->N, k),
+                      RTCRayN_dir_z(args->ray, args->N, k));
+        const float r = surfels.radius(prim);
+        if ((o + t * d - surfels.centre(prim)).squaredNorm() > r * r) args->valid[k] = 0;
+    }
+}
+
+enum class Primitive { Disc, Quad };
+
+std::unique_ptr<PrimitiveScene> buildPrimitiveScene(Primitive primitive,
+                                                    const std::vector<float>& quads) {
+    const SurfelSet& surfels = primitiveSurfels();
+    auto out = std::make_unique<PrimitiveScene>();
+    out->device = rtcNewDevice("isa=avx2");  // as the renderer's device
+    out->scene = rtcNewScene(out->device);
+    const std::size_t n = surfels.size();
+    RTCGeometry geometry;
+    if (primitive == Primitive::Disc) {
+        geometry = rtcNewGeometry(out->device, RTC_GEOMETRY_TYPE_ORIENTED_DISC_POINT);
+        rtcSetSharedGeometryBuffer(geometry, RTC_BUFFER_TYPE_VERTEX, 0, RTC_FORMAT_FLOAT4,
+                                   surfels.centres.data(), 0, 4 * sizeof(float), n);
+        rtcSetSharedGeometryBuffer(geometry, RTC_BUFFER_TYPE_NORMAL, 0, RTC_FORMAT_FLOAT3,
+                                   surfels.normals.data(), 0, 4 * sizeof(float), n);
+    } else {
+        geometry = rtcNewGeometry(out->device, RTC_GEOMETRY_TYPE_QUAD);
+        rtcSetSharedGeometryBuffer(geometry, RTC_BUFFER_TYPE_VERTEX, 0, RTC_FORMAT_FLOAT3,
+                                   quads.data(), 0, 4 * sizeof(float), 4 * n);
+        auto* index = static_cast<unsigned*>(rtcSetNewGeometryBuffer(
+            geometry, RTC_BUFFER_TYPE_INDEX, 0, RTC_FORMAT_UINT4, 4 * sizeof(unsigned), n));
+        for (unsigned i = 0; i < 4 * n; ++i) index[i] = i;
+        rtcSetGeometryUserData(geometry, const_cast<SurfelSet*>(&surfels));
+        rtcSetGeometryIntersectFilterFunction(geometry, &keepHitsInsideDisc);
+    }
+    rtcCommitGeometry(geometry);
+    rtcAttachGeometry(out->scene, geometry);
+    rtcReleaseGeometry(geometry);
+    rtcCommitScene(out->scene);
+    if (rtcGetDeviceError(out->device) != RTC_ERROR_NONE) {
+        std::fprintf(stderr, "odibr_bench: Embree failed to build the primitive scene\n");
+        std::exit(2);
+    }
+    return out;
+}
+
+// arg: 0 discs, 1 quads. Per build of the first input's scene.
+void BM_PrimitiveBuild(benchmark::State& state) {
+    const Primitive primitive = Primitive(state.range(0));
+    const std::vector<float> quads =
+        primitive == Primitive::Quad ? discQuads(primitiveSurfels()) : std::vector<float>{};
+    ProcessCpu cpu(state);
+    for (auto _ : state) benchmark::DoNotOptimize(buildPrimitiveScene(primitive, quads));
+    cpu.stop();
+    state.SetLabel(primitive == Primitive::Disc ? "oriented discs" : "quads + disc filter");
+    state.counters["prims/s"] = benchmark::Counter(double(primitiveSurfels().size()),
+                                                   benchmark::Counter::kIsIterationInvariantRate);
+}
+BENCHMARK(BM_PrimitiveBuild)
+    ->ArgName("quads")
+    ->DenseRange(0, 1)
+    ->Unit(benchmark::kMillisecond)
+    ->UseRealTime()
+    ->MinTime(0.3);
+
+// Sub-pixel ray k of 4 through pixel (x, y) of the view, from the rig-centred origin.
+void subPixelRay(int x, int y, int k, Vec3f& org, Vec3f& dir) {
+    const Camera& view = sample().view;
+    org = (view.C - sample().origin).cast<float>();
+    dir = view.rayDirection({x + 0.25 + 0.5 * (k % 2), y + 0.25 + 0.5 * (k / 2)}).cast<float>();
+}
+
+// args: quads (0 discs, 1 quads), packets (0 single rays, 1 packets of 4). First hits of the
+// view's 4 sub-pixel rays per pixel in the first input's scene; hits/ray tells that the
+// primitives agree.
+void BM_PrimitiveTrace(benchmark::State& state) {
+    const Primitive primitive = Primitive(state.range(0));
+    const bool packets = state.range(1) != 0;
+    const std::vector<float> quads =
+        primitive == Primitive::Quad ? discQuads(primitiveSurfels()) : std::vector<float>{};
+    const auto scene = buildPrimitiveScene(primitive, quads);
+    const Camera& view = sample().view;
+    std::size_t hits = 0;
+    ProcessCpu cpu(state);
+    for (auto _ : state) {
+        hits = 0;
+        for (int y = 0; y < view.height; ++y) {
+            for (int x = 0; x < view.width; ++x) {
+                RTCIntersectContext context;
+                rtcInitIntersectContext(&context);
+                if (!packets) {
+                    for (int k = 0; k < 4; ++k) {
+                        Vec3f o, d;
+                        subPixelRay(x, y, k, o, d);
+                        RTCRayHit rh{};
+                        rh.ray = {o.x(), o.y(), o.z(),    0.0f,        d.x(), d.y(),
+                                  d.z(), 0.0f,  INFINITY, 0xFFFFFFFFu, 0,     0};
+                        rh.hit.geomID = RTC_INVALID_GEOMETRY_ID;
+                        rtcIntersect1(scene->scene, &context, &rh);
+                        hits += rh.hit.geomID != RTC_INVALID_GEOMETRY_ID;
+                    }
+                    continue;
+                }
+                alignas(16) RTCRayHit4 rh{};
+                alignas(16) const int valid[4] = {-1, -1, -1, -1};
+                for (int k = 0; k < 4; ++k) {
+                    Vec3f o, d;
+                    subPixelRay(x, y, k, o, d);
+                    rh.ray.org_x[k] = o.x(), rh.ray.org_y[k] = o.y(), rh.ray.org_z[k] = o.z();
+                    rh.ray.dir_x[k] = d.x(), rh.ray.dir_y[k] = d.y(), rh.ray.dir_z[k] = d.z();
+                    rh.ray.tfar[k] = INFINITY;
+                    rh.ray.mask[k] = 0xFFFFFFFFu;
+                    rh.hit.geomID[k] = RTC_INVALID_GEOMETRY_ID;
+                }
+                rtcIntersect4(valid, scene->scene, &context, &rh);
+                for (int k = 0; k < 4; ++k) hits += rh.hit.geomID[k] != RTC_INVALID_GEOMETRY_ID;
+            }
+        }
+        benchmark::DoNotOptimize(hits);
+    }
+    cpu.stop();
+    const double rays = 4.0 * view.width * view.height;
+    state.SetLabel(std::string(primitive == Primitive::Disc ? "discs" : "quads") +
+                   (packets ? ", packets of 4" : ", single rays"));
+    state.counters["rays/s"] =
+        benchmark::Counter(rays, benchmark::Counter::kIsIterationInvariantRate);
+    state.counters["hits/ray"] = double(hits) / rays;
+}
+BENCHMARK(BM_PrimitiveTrace)
+    ->ArgNames({"quads", "packets"})
+    ->ArgsProduct({{0, 1}, {0, 1}})
+    ->Unit(benchmark::kMillisecond)
+    ->UseRealTime()
+    ->MinTime(0.3);
 
 }  // namespace
 }  // namespace odibr::bench

@@ -751,7 +751,7 @@ Film RayRenderer::Impl::centrePass(const ViewContext& ctx,
 void RayRenderer::Impl::stratifiedEdgePass(const ViewContext& ctx, Film& film,
                                            const std::vector<std::uint8_t>* mask, int n) const {
     const Camera& view = ctx.view;
-    const Image centre_depth = film.depth;
+    const Image& centre_depth = film.depth;  // only colour is rewritten below
     const float threshold = settings.surfels.edge_threshold;
     forEachPixel(ctx, mask, [&](int x, int y, const TileCameras& tile, TraceCounts& counts) {
         const std::size_t p = std::size_t(y) * view.width + x;

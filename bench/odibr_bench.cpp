@@ -8,7 +8,6 @@
 // the first input's axis. Wall-clock time is what counts: the renderers run on every core.
 
 #include <benchmark/benchmark.h>
-#include <embree3/rtcore.h>
 
 #include <cmath>
 #include <cstdio>
@@ -21,6 +20,7 @@
 #include "machine.h"
 #include "odibr/disk_window.h"
 #include "odibr/lightfield.h"
+#include "ray/embree_scene.h"
 #include "ray/ray_renderer.h"
 #include "ray/surfels.h"
 #include "warp/forward_warper.h"
@@ -226,20 +226,16 @@ BENCHMARK(BM_ForwardWarp)
     ->MinTime(0.5);
 
 // --- Surfel primitives -------------------------------------------------------------------------
-// The first input's surfels as Embree sees them in the renderer (oriented discs), against the
-// same discs as quads in their planes (side 2r, a filter keeping only hits within r of the centre:
-// the same first hits), traced along the view's pixel-centre rays (rays that miss the input's
-// surfels cost little and count too) one at a time, and as packets of the 2 × 2 sub-pixel rays
-// of each pixel (the most coherent packets the renderer could form: its stratified edge rays).
+// The first input's surfels as the renderer builds them (SurfelScene: oriented discs), against
+// the same discs as quads in their planes (side 2r, a filter keeping only hits within r of the
+// centre: the same first hits), traced along the view's 2 × 2 sub-pixel rays per pixel (rays that
+// miss the input's surfels cost little and count too) one at a time, and as packets of each
+// pixel's 4 (the most coherent packets the renderer could form: its stratified edge rays).
 
-struct PrimitiveScene {
-    RTCDevice device = nullptr;
-    RTCScene scene = nullptr;
-    ~PrimitiveScene() {
-        if (scene) rtcReleaseScene(scene);
-        if (device) rtcReleaseDevice(device);
-    }
-};
+const EmbreeDevice& primitiveDevice() {
+    static const EmbreeDevice device;
+    return device;
+}
 
 const SurfelSet& primitiveSurfels() {
     static const SurfelSet surfels =
@@ -247,8 +243,7 @@ const SurfelSet& primitiveSurfels() {
     return surfels;
 }
 
-// Quad corners in the disc's plane (4 per surfel, xyz + pad) and the filter that keeps a quad
-// hit only inside its disc.
+// Quad corners in each disc's plane, 4 per surfel (xyz + pad).
 std::vector<float> discQuads(const SurfelSet& surfels) {
     std::vector<float> corners(16 * surfels.size() + 4, 0.0f);
     for (std::size_t i = 0; i < surfels.size(); ++i) {
@@ -265,6 +260,7 @@ std::vector<float> discQuads(const SurfelSet& surfels) {
     return corners;
 }
 
+// Keeps a quad's hit only inside its disc.
 void keepHitsInsideDisc(const RTCFilterFunctionNArguments* args) {
     const SurfelSet& surfels = *static_cast<const SurfelSet*>(args->geometryUserPtr);
     for (unsigned k = 0; k < args->N; ++k) {
@@ -282,48 +278,51 @@ void keepHitsInsideDisc(const RTCFilterFunctionNArguments* args) {
 
 enum class Primitive { Disc, Quad };
 
-std::unique_ptr<PrimitiveScene> buildPrimitiveScene(Primitive primitive,
-                                                    const std::vector<float>& quads) {
-    const SurfelSet& surfels = primitiveSurfels();
-    auto out = std::make_unique<PrimitiveScene>();
-    out->device = rtcNewDevice("isa=avx2");  // as the renderer's device
-    out->scene = rtcNewScene(out->device);
-    const std::size_t n = surfels.size();
-    RTCGeometry geometry;
-    if (primitive == Primitive::Disc) {
-        geometry = rtcNewGeometry(out->device, RTC_GEOMETRY_TYPE_ORIENTED_DISC_POINT);
-        rtcSetSharedGeometryBuffer(geometry, RTC_BUFFER_TYPE_VERTEX, 0, RTC_FORMAT_FLOAT4,
-                                   surfels.centres.data(), 0, 4 * sizeof(float), n);
-        rtcSetSharedGeometryBuffer(geometry, RTC_BUFFER_TYPE_NORMAL, 0, RTC_FORMAT_FLOAT3,
-                                   surfels.normals.data(), 0, 4 * sizeof(float), n);
-    } else {
-        geometry = rtcNewGeometry(out->device, RTC_GEOMETRY_TYPE_QUAD);
-        rtcSetSharedGeometryBuffer(geometry, RTC_BUFFER_TYPE_VERTEX, 0, RTC_FORMAT_FLOAT3,
+// The first input's surfels as one kind of primitive, on the shared device.
+class PrimitiveScene {
+  public:
+    // `quads`: discQuads() of the surfels, for Primitive::Quad.
+    PrimitiveScene(Primitive primitive, const std::vector<float>& quads) {
+        const EmbreeDevice& device = primitiveDevice();
+        const SurfelSet& surfels = primitiveSurfels();
+        if (primitive == Primitive::Disc) {
+            m_discs = std::make_unique<SurfelScene>(device, surfels);
+            return;
+        }
+        m_quads.reset(rtcNewScene(device.handle()));
+        const GeometryOwner geometry(rtcNewGeometry(device.handle(), RTC_GEOMETRY_TYPE_QUAD));
+        const std::size_t n = surfels.size();
+        rtcSetSharedGeometryBuffer(geometry.get(), RTC_BUFFER_TYPE_VERTEX, 0, RTC_FORMAT_FLOAT3,
                                    quads.data(), 0, 4 * sizeof(float), 4 * n);
         auto* index = static_cast<unsigned*>(rtcSetNewGeometryBuffer(
-            geometry, RTC_BUFFER_TYPE_INDEX, 0, RTC_FORMAT_UINT4, 4 * sizeof(unsigned), n));
+            geometry.get(), RTC_BUFFER_TYPE_INDEX, 0, RTC_FORMAT_UINT4, 4 * sizeof(unsigned), n));
         for (unsigned i = 0; i < 4 * n; ++i) index[i] = i;
-        rtcSetGeometryUserData(geometry, const_cast<SurfelSet*>(&surfels));
-        rtcSetGeometryIntersectFilterFunction(geometry, &keepHitsInsideDisc);
+        rtcSetGeometryUserData(geometry.get(), const_cast<SurfelSet*>(&surfels));
+        rtcSetGeometryIntersectFilterFunction(geometry.get(), &keepHitsInsideDisc);
+        rtcCommitGeometry(geometry.get());
+        rtcAttachGeometry(m_quads.get(), geometry.get());
+        rtcCommitScene(m_quads.get());
+        device.check("build the quad scene");
     }
-    rtcCommitGeometry(geometry);
-    rtcAttachGeometry(out->scene, geometry);
-    rtcReleaseGeometry(geometry);
-    rtcCommitScene(out->scene);
-    if (rtcGetDeviceError(out->device) != RTC_ERROR_NONE) {
-        std::fprintf(stderr, "odibr_bench: Embree failed to build the primitive scene\n");
-        std::exit(2);
-    }
-    return out;
+
+    [[nodiscard]] RTCScene handle() const { return m_discs ? m_discs->handle() : m_quads.get(); }
+
+  private:
+    std::unique_ptr<SurfelScene> m_discs;
+    SceneOwner m_quads;
+};
+
+std::vector<float> quadsFor(Primitive primitive) {
+    return primitive == Primitive::Quad ? discQuads(primitiveSurfels()) : std::vector<float>{};
 }
 
-// arg: 0 discs, 1 quads. Per build of the first input's scene.
+// arg: 0 discs, 1 quads. Per build of the first input's scene (a disc build copies the surfel
+// set first, as SurfelScene takes its own).
 void BM_PrimitiveBuild(benchmark::State& state) {
     const Primitive primitive = Primitive(state.range(0));
-    const std::vector<float> quads =
-        primitive == Primitive::Quad ? discQuads(primitiveSurfels()) : std::vector<float>{};
+    const std::vector<float> quads = quadsFor(primitive);
     ProcessCpu cpu(state);
-    for (auto _ : state) benchmark::DoNotOptimize(buildPrimitiveScene(primitive, quads));
+    for (auto _ : state) PrimitiveScene scene(primitive, quads);
     cpu.stop();
     state.SetLabel(primitive == Primitive::Disc ? "oriented discs" : "quads + disc filter");
     state.counters["prims/s"] = benchmark::Counter(double(primitiveSurfels().size()),
@@ -343,15 +342,53 @@ void subPixelRay(int x, int y, int k, Vec3f& org, Vec3f& dir) {
     dir = view.rayDirection({x + 0.25 + 0.5 * (k % 2), y + 0.25 + 0.5 * (k / 2)}).cast<float>();
 }
 
+// Hits of pixel (x, y)'s 4 sub-pixel rays, one query each.
+int traceSingly(RTCScene scene, int x, int y) {
+    int hits = 0;
+    for (int k = 0; k < 4; ++k) {
+        Vec3f o, d;
+        subPixelRay(x, y, k, o, d);
+        RTCIntersectContext context;
+        rtcInitIntersectContext(&context);
+        RTCRayHit rh{};
+        rh.ray = {o.x(), o.y(), o.z(),    0.0f,        d.x(), d.y(),
+                  d.z(), 0.0f,  INFINITY, 0xFFFFFFFFu, 0,     0};
+        rh.hit.geomID = RTC_INVALID_GEOMETRY_ID;
+        rtcIntersect1(scene, &context, &rh);
+        hits += rh.hit.geomID != RTC_INVALID_GEOMETRY_ID;
+    }
+    return hits;
+}
+
+// Hits of pixel (x, y)'s 4 sub-pixel rays, as one packet.
+int traceAsPacket(RTCScene scene, int x, int y) {
+    alignas(16) RTCRayHit4 rh{};
+    alignas(16) const int valid[4] = {-1, -1, -1, -1};
+    for (int k = 0; k < 4; ++k) {
+        Vec3f o, d;
+        subPixelRay(x, y, k, o, d);
+        rh.ray.org_x[k] = o.x(), rh.ray.org_y[k] = o.y(), rh.ray.org_z[k] = o.z();
+        rh.ray.dir_x[k] = d.x(), rh.ray.dir_y[k] = d.y(), rh.ray.dir_z[k] = d.z();
+        rh.ray.tfar[k] = INFINITY;
+        rh.ray.mask[k] = 0xFFFFFFFFu;
+        rh.hit.geomID[k] = RTC_INVALID_GEOMETRY_ID;
+    }
+    RTCIntersectContext context;
+    rtcInitIntersectContext(&context);
+    rtcIntersect4(valid, scene, &context, &rh);
+    int hits = 0;
+    for (int k = 0; k < 4; ++k) hits += rh.hit.geomID[k] != RTC_INVALID_GEOMETRY_ID;
+    return hits;
+}
+
 // args: quads (0 discs, 1 quads), packets (0 single rays, 1 packets of 4). First hits of the
 // view's 4 sub-pixel rays per pixel in the first input's scene; hits/ray tells that the
 // primitives agree.
 void BM_PrimitiveTrace(benchmark::State& state) {
     const Primitive primitive = Primitive(state.range(0));
     const bool packets = state.range(1) != 0;
-    const std::vector<float> quads =
-        primitive == Primitive::Quad ? discQuads(primitiveSurfels()) : std::vector<float>{};
-    const auto scene = buildPrimitiveScene(primitive, quads);
+    const std::vector<float> quads = quadsFor(primitive);
+    const PrimitiveScene scene(primitive, quads);
     const Camera& view = sample().view;
     std::size_t hits = 0;
     ProcessCpu cpu(state);
@@ -359,34 +396,8 @@ void BM_PrimitiveTrace(benchmark::State& state) {
         hits = 0;
         for (int y = 0; y < view.height; ++y) {
             for (int x = 0; x < view.width; ++x) {
-                RTCIntersectContext context;
-                rtcInitIntersectContext(&context);
-                if (!packets) {
-                    for (int k = 0; k < 4; ++k) {
-                        Vec3f o, d;
-                        subPixelRay(x, y, k, o, d);
-                        RTCRayHit rh{};
-                        rh.ray = {o.x(), o.y(), o.z(),    0.0f,        d.x(), d.y(),
-                                  d.z(), 0.0f,  INFINITY, 0xFFFFFFFFu, 0,     0};
-                        rh.hit.geomID = RTC_INVALID_GEOMETRY_ID;
-                        rtcIntersect1(scene->scene, &context, &rh);
-                        hits += rh.hit.geomID != RTC_INVALID_GEOMETRY_ID;
-                    }
-                    continue;
-                }
-                alignas(16) RTCRayHit4 rh{};
-                alignas(16) const int valid[4] = {-1, -1, -1, -1};
-                for (int k = 0; k < 4; ++k) {
-                    Vec3f o, d;
-                    subPixelRay(x, y, k, o, d);
-                    rh.ray.org_x[k] = o.x(), rh.ray.org_y[k] = o.y(), rh.ray.org_z[k] = o.z();
-                    rh.ray.dir_x[k] = d.x(), rh.ray.dir_y[k] = d.y(), rh.ray.dir_z[k] = d.z();
-                    rh.ray.tfar[k] = INFINITY;
-                    rh.ray.mask[k] = 0xFFFFFFFFu;
-                    rh.hit.geomID[k] = RTC_INVALID_GEOMETRY_ID;
-                }
-                rtcIntersect4(valid, scene->scene, &context, &rh);
-                for (int k = 0; k < 4; ++k) hits += rh.hit.geomID[k] != RTC_INVALID_GEOMETRY_ID;
+                hits += packets ? traceAsPacket(scene.handle(), x, y)
+                                : traceSingly(scene.handle(), x, y);
             }
         }
         benchmark::DoNotOptimize(hits);

@@ -141,7 +141,9 @@ TEST(HardCases, DiskWindowFromAFixedCentreWeighsAsLineByLine) {
         for (const Falloff f : {Falloff::Gaussian, Falloff::Linear}) {
             const DiskWindow disk{f, 0.6};
             if (std::abs(rho - 0.6f) < 1e-4f) continue;  // on the rim either may round to 0
-            EXPECT_NEAR(disk.weight(window, d), disk.weight(O, d, C, a), 1e-5f) << i;
+            EXPECT_NEAR(disk.weightOfSquared(window.squaredDistance(d)), disk.weight(O, d, C, a),
+                        1e-5f)
+                << i;
         }
     }
 }

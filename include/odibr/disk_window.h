@@ -54,6 +54,19 @@ template <typename Scalar>
     return std::exp(-rho * rho / (Scalar(2) * sigma * sigma));
 }
 
+// rho² of a planar window for the unit direction (dx, dy, dz), given C − O = (tx, ty, tz), the
+// camera's axis a and dot(C − O, a); +inf where the line never crosses the plane the camera's way.
+// Written out by component so that a loop over many windows vectorises (WindowsFromCentre).
+[[nodiscard]] inline float planarSquaredDistance(float dx, float dy, float dz, float tx, float ty,
+                                                 float tz, float ax, float ay, float az,
+                                                 float axis_offset) {
+    const float denom = dx * ax + (dy * ay + dz * az);
+    const float s = axis_offset / denom;
+    const float ex = s * dx - tx, ey = s * dy - ty, ez = s * dz - tz;
+    const float rho2 = ex * ex + (ey * ey + ez * ez);
+    return denom > 1e-7f ? rho2 : std::numeric_limits<float>::infinity();
+}
+
 // One camera's window seen from a fixed virtual centre O, for the many unit directions d from it
 // that a renderer tests: windowDistance() squared, with what does not depend on d evaluated once
 // and no square root.
@@ -68,9 +81,9 @@ class WindowFromCentre {
     // rho² for a unit direction d; +inf where the line never crosses the plane the camera's way.
     [[nodiscard]] float squaredDistance(const Vec3f& d) const {
         if (m_omni) return (m_to_centre - m_to_centre.dot(d) * d).squaredNorm();
-        const float denom = d.dot(m_axis);
-        if (!(denom > 1e-7f)) return std::numeric_limits<float>::infinity();
-        return ((m_axis_offset / denom) * d - m_to_centre).squaredNorm();
+        return planarSquaredDistance(d.x(), d.y(), d.z(), m_to_centre.x(), m_to_centre.y(),
+                                     m_to_centre.z(), m_axis.x(), m_axis.y(), m_axis.z(),
+                                     m_axis_offset);
     }
 
   private:
@@ -103,10 +116,6 @@ struct DiskWindow {
     [[nodiscard]] auto weight(const Vec& O, const Vec& d, const Vec& C, const Vec& a) const {
         using Scalar = typename Vec::Scalar;
         return falloffWeight<Scalar>(falloff, windowDistance(O, d, C, a), Scalar(radius));
-    }
-    // The weight of a unit direction d from the window's centre (WindowFromCentre).
-    [[nodiscard]] float weight(const WindowFromCentre& window, const Vec3f& d) const {
-        return weightOfSquared(window.squaredDistance(d));
     }
     // The weight at rho² (WindowFromCentre::squaredDistance).
     [[nodiscard]] float weightOfSquared(float rho2) const {

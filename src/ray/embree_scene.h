@@ -1,5 +1,5 @@
 #pragma once
-// The only place odibr talks to Embree: an RAII device that turns Embree's errors into
+// The only place the library talks to Embree: an RAII device that turns Embree's errors into
 // exceptions, and one scene of oriented-disc points per input view whose buffers are shared
 // with (not copied from) its SurfelSet.
 

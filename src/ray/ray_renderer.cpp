@@ -7,6 +7,7 @@
 #include <atomic>
 #include <cmath>
 #include <numeric>
+#include <utility>
 
 #include "embree_scene.h"
 #include "odibr/error.h"
@@ -329,6 +330,9 @@ struct RayRenderer::Impl {
 
     // Everything one view's tiles share.
     struct ViewContext {
+        ViewContext(const Camera& v, std::vector<int> c, const Vec3f& o)
+            : view(v), candidates(std::move(c)), origin_f(o) {}
+
         const Camera& view;
         std::vector<int> candidates;                             // cameras the view can activate
         std::vector<std::shared_ptr<const SurfelScene>> scenes;  // aligned with candidates
@@ -353,14 +357,9 @@ struct RayRenderer::Impl {
     };
 
     ViewContext begin(const Camera& view) const {
-        ViewContext ctx{view,
+        ViewContext ctx(view,
                         camerasWithinWindow(viewCone(view), cameras, settings.blend.window.radius),
-                        {},
-                        (view.C - origin).cast<float>(),
-                        {},
-                        {},
-                        kTracedCameras,
-                        {}};
+                        (view.C - origin).cast<float>());
         ctx.scenes = cache.acquire(ctx.candidates);
         for (int c : ctx.candidates) {
             ctx.view_centres.push_back(cameras[c].toCamera(view.C));
@@ -485,7 +484,7 @@ struct RayRenderer::Impl {
         std::size_t next = 0;
         while (next < active.size() && (settings.exact || next < ctx.traced_cameras ||
                                         hits.empty() || (own_hits && untraced > gathered_share) ||
-                                        (next < 2 && besideEdge(hits.front())))) {
+                                        (next <= kTracedCameras && besideEdge(hits.front())))) {
             untraced -= active[next].weight;
             trace(active[next++]);
         }

@@ -33,13 +33,9 @@ void WindowsFromCentre::squaredDistances(const Vec3f& d, float* out) const {
     const float *tx = m_tx.data(), *ty = m_ty.data(), *tz = m_tz.data();
     const float *ax = m_ax.data(), *ay = m_ay.data(), *az = m_az.data(), *offset = m_offset.data();
     const std::size_t n = size();
-    // WindowFromCentre::squaredDistance's planar rule, summed in Eigen's order for 3-vectors.
     for (std::size_t i = 0; i < n; ++i) {
-        const float denom = dx * ax[i] + (dy * ay[i] + dz * az[i]);
-        const float s = offset[i] / denom;
-        const float ex = s * dx - tx[i], ey = s * dy - ty[i], ez = s * dz - tz[i];
-        const float rho2 = ex * ex + (ey * ey + ez * ez);
-        out[i] = denom > 1e-7f ? rho2 : std::numeric_limits<float>::infinity();
+        out[i] =
+            planarSquaredDistance(dx, dy, dz, tx[i], ty[i], tz[i], ax[i], ay[i], az[i], offset[i]);
     }
     for (const auto& [i, window] : m_omni) out[i] = window.squaredDistance(d);
 }

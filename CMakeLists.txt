@@ -12,13 +12,23 @@ endif()
 option(ODIBR_BUILD_TESTS "Build the GoogleTest suite" ON)
 option(ODIBR_BUILD_BENCH "Build the Google Benchmark targets" ON)
 option(ODIBR_SANITIZE "Build everything with AddressSanitizer and UndefinedBehaviorSanitizer" OFF)
+option(ODIBR_TSAN "Build everything with ThreadSanitizer" OFF)
 option(ODIBR_FUZZ "Build the libFuzzer targets in fuzz/ (clang)" OFF)
 
+if(ODIBR_SANITIZE AND ODIBR_TSAN)
+  message(FATAL_ERROR "ODIBR_SANITIZE and ODIBR_TSAN exclude each other: build them apart")
+endif()
 if(ODIBR_SANITIZE)
   # -O1 keeps the suite fast enough while the reports keep their stack frames. Undefined
-  # behaviour stops the program, so that a test sees it as a failure.
-  set(ODIBR_SANITIZER_FLAGS -fsanitize=address,undefined -fno-sanitize-recover=undefined
+  # behaviour, a float converted to an integer that cannot hold it among it, stops the program,
+  # so that a test sees it as a failure.
+  set(ODIBR_SANITIZER_FLAGS -fsanitize=address,undefined,float-cast-overflow
+                            -fno-sanitize-recover=undefined,float-cast-overflow
                             -fno-omit-frame-pointer)
+elseif(ODIBR_TSAN)
+  set(ODIBR_SANITIZER_FLAGS -fsanitize=thread -fno-omit-frame-pointer)
+endif()
+if(ODIBR_SANITIZER_FLAGS)
   add_compile_options(-O1 -g ${ODIBR_SANITIZER_FLAGS})
   add_link_options(${ODIBR_SANITIZER_FLAGS})
 endif()
@@ -78,7 +88,7 @@ target_link_libraries(odibr_cli_options PUBLIC odibr_lib TBB::tbb)
 file(GLOB ODIBR_CLI_SOURCES CONFIGURE_DEPENDS src/cli/*.cpp)
 list(FILTER ODIBR_CLI_SOURCES EXCLUDE REGEX "/src/cli/options\\.cpp$")
 add_executable(odibr ${ODIBR_CLI_SOURCES})
-if(ODIBR_SANITIZE)
+if(ODIBR_SANITIZER_FLAGS)
   # The sanitizers' options, built in (see the file); the leak suppressions cover third-party
   # libraries only.
   set(ODIBR_SANITIZER_OPTIONS ${CMAKE_SOURCE_DIR}/tests/sanitizers/default_options.cpp)
@@ -131,7 +141,7 @@ set(CPACK_DEBIAN_PACKAGE_GENERATE_SHLIBS ON)
 set(CPACK_DEBIAN_PACKAGE_RECOMMENDS libeigen3-dev)
 include(CPack)
 
-if(ODIBR_BUILD_TESTS AND NOT ODIBR_SANITIZE)
+if(ODIBR_BUILD_TESTS AND NOT ODIBR_SANITIZER_FLAGS)
   # Installs this build into a scratch prefix, then builds and runs tests/package/consumer
   # against it. Left out of sanitized builds: the consumer would need the sanitizer runtime.
   enable_testing()
@@ -153,7 +163,7 @@ if(ODIBR_BUILD_TESTS)
   find_package(GTest REQUIRED)
   file(GLOB ODIBR_TEST_SOURCES CONFIGURE_DEPENDS tests/*.cpp)
   add_executable(odibr_tests ${ODIBR_TEST_SOURCES})
-  if(ODIBR_SANITIZE)
+  if(ODIBR_SANITIZER_FLAGS)
     target_sources(odibr_tests PRIVATE ${ODIBR_SANITIZER_OPTIONS})
   endif()
   target_compile_options(odibr_tests PRIVATE ${ODIBR_WARNINGS})
@@ -169,7 +179,7 @@ if(ODIBR_BUILD_TESTS)
   # Sanitized tests run slower. View-dependent analyses are cached in the build folder, not
   # in the user's cache.
   set(ODIBR_TEST_ENVIRONMENT "ODIBR_CACHE_DIR=${CMAKE_BINARY_DIR}/layer-cache")
-  if(ODIBR_SANITIZE)
+  if(ODIBR_SANITIZER_FLAGS)
     gtest_discover_tests(odibr_tests DISCOVERY_TIMEOUT 120
       PROPERTIES TIMEOUT 1800 ENVIRONMENT ${ODIBR_TEST_ENVIRONMENT})
   else()
@@ -221,7 +231,7 @@ endif()
 # (the one python3-numpy and python3-pytest belong to), tested by the pytest suite in
 # python/tests.
 option(ODIBR_BUILD_PYTHON "Build the odibr Python module (pybind11)" ON)
-if(ODIBR_BUILD_PYTHON AND ODIBR_SANITIZE)
+if(ODIBR_BUILD_PYTHON AND ODIBR_SANITIZER_FLAGS)
   message(STATUS "odibr: Python module skipped (a sanitized module cannot load into python3)")
 elseif(ODIBR_BUILD_PYTHON)
   if(NOT DEFINED Python_EXECUTABLE AND EXISTS /usr/bin/python3)

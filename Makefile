@@ -4,12 +4,15 @@
 #   make test   installs what is missing, builds and runs the test suite
 #   make test-asan  builds the test suite with AddressSanitizer + UndefinedBehaviorSanitizer
 #                   (gcc) in build-asan/ and runs it
+#   make test-tsan  builds the suite with ThreadSanitizer in build-tsan/ and runs the tests
+#                   of the parallel code (TSAN_TESTS)
 #   make fuzz   builds the libFuzzer targets (clang) in build-fuzz/ and runs each for
 #               FUZZ_SECONDS (default 60)
 #   make bench  builds and runs the quick benchmarks on the embedded sample (about a minute)
 #   make bench-results  regenerates the reference results in bench/results/ (15-30 minutes)
 BUILD ?= build
 ASAN_BUILD ?= build-asan
+TSAN_BUILD ?= build-tsan
 FUZZ_BUILD ?= build-fuzz
 FUZZ_SECONDS ?= 60
 JOBS ?= $(shell nproc)
@@ -17,8 +20,12 @@ JOBS ?= $(shell nproc)
 # by default: LeakSanitizer reports Open MPI's own allocations (made in plugins it unloads
 # before exit, so no suppression can name them).
 ASAN_EXCLUDE ?= MpiRanks
+# The tests ThreadSanitizer runs (a ctest regular expression): those of the code that runs in
+# parallel over tiles, rows and pixels (surfels, both renderers, the gather, the scene cache,
+# the view-dependent analysis, determinism).
+TSAN_TESTS ?= Surfels|RayRenderer|Renderers|ForwardWarper|Gather|SceneCache|Determinism|HardCases/BothRenderers|ViewDependent
 
-.PHONY: all deps configure build test test-asan fuzz demo demo-video bench bench-results format clean
+.PHONY: all deps configure build test test-asan test-tsan fuzz demo demo-video bench bench-results format clean
 
 all: build
 
@@ -40,6 +47,12 @@ test-asan: deps
 	  -DODIBR_BUILD_BENCH=OFF > /dev/null
 	@cmake --build $(ASAN_BUILD) -j $(JOBS)
 	@ctest --test-dir $(ASAN_BUILD) --output-on-failure -j $(JOBS) -E '$(ASAN_EXCLUDE)'
+
+test-tsan: deps
+	@cmake -S . -B $(TSAN_BUILD) -G Ninja -DCMAKE_BUILD_TYPE=RelWithDebInfo -DODIBR_TSAN=ON \
+	  -DODIBR_BUILD_BENCH=OFF > /dev/null
+	@cmake --build $(TSAN_BUILD) -j $(JOBS) --target odibr odibr_tests
+	@ctest --test-dir $(TSAN_BUILD) --output-on-failure -j $(JOBS) -R '$(TSAN_TESTS)'
 
 fuzz:
 	@./scripts/install-deps.sh fuzz
@@ -67,4 +80,4 @@ format:
 	@clang-format -i $$(git ls-files '*.cpp' '*.h')
 
 clean:
-	@rm -rf $(BUILD) $(ASAN_BUILD) $(FUZZ_BUILD)
+	@rm -rf $(BUILD) $(ASAN_BUILD) $(TSAN_BUILD) $(FUZZ_BUILD)

@@ -67,10 +67,12 @@ const Sample& sample() {
     return s;
 }
 
+// n × n colour rays per edge pixel over the default sub-pixel band; 1: the centre rays alone.
 RaySettings raySettings(int edge_samples) {
     RaySettings settings;
     settings.blend.window = {Falloff::Gaussian, sample().radius};
     settings.edge_samples_per_axis = edge_samples;
+    if (edge_samples == 1) settings.edge_subdivision = 1;
     return settings;
 }
 

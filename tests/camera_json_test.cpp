@@ -22,8 +22,9 @@ using namespace test;
 
 CameraEntry perspectiveEntry() {
     CameraEntry e;
-    e.camera = makeCamera(cameraSettings(640, 360, 72.5), "cam_7", {1.2345678901234, -0.1 / 3, 2e-7},
-                          worldFromCameraFromMpeg({-33.3, 12.1, 175.2}));
+    e.camera =
+        makeCamera(cameraSettings(640, 360, 72.5), "cam_7", {1.2345678901234, -0.1 / 3, 2e-7},
+                   worldFromCameraFromMpeg({-33.3, 12.1, 175.2}));
     e.camera.fx = 501.123456789, e.camera.fy = 499.876543211;
     e.camera.cx = 320.3, e.camera.cy = 179.7;
     e.camera.distortion = {-0.21, 0.05, 0.001, -0.0015, -0.004};
@@ -210,6 +211,40 @@ TEST(CameraJson, DocumentErrorsAreOneLine) {
         ADD_FAILURE();
     } catch (const Error& e) {
         EXPECT_EQ(std::string(e.what()), "/nonexistent/cameras.json: file not found");
+    }
+}
+
+// Lens distortion the model cannot invert over the image (the distorted radius turns back inside
+// it, so a pixel has two undistorted directions or none) is refused with the camera and field
+// named; distortion that stays monotonic loads, and every pixel's ray projects back onto it.
+TEST(CameraJson, DistortionThatFoldsInsideTheImageIsRefused) {
+    const auto withDistortion = [](double k1, double fov_deg) {
+        CameraEntry e;
+        e.camera = makeCamera(cameraSettings(64, 64, fov_deg), "wide", Vec3d::Zero(),
+                              worldFromCameraFromMpeg({}));
+        e.camera.distortion.k1 = k1;
+        e.camera.depth_near = 0.5, e.camera.depth_far = 10;
+        e.color_file = "wide.png", e.depth_file = "wide.exr";
+        CameraList list;
+        list.cameras = {e};
+        return cameraListText(list);
+    };
+    try {
+        (void)parseCameraList(withDistortion(-0.5, 120), "cams.json");
+        FAIL() << "a folding distortion was accepted";
+    } catch (const Error& e) {
+        EXPECT_EQ(e.field(), "camera 'wide' Distortion") << e.what();
+        EXPECT_EQ(e.file(), "cams.json") << e.what();
+    }
+    const CameraList mild = parseCameraList(withDistortion(-0.1, 60), "cams.json");
+    const Camera& cam = mild.cameras.front().camera;
+    for (int y = 0; y < 64; ++y) {
+        for (int x = 0; x < 64; ++x) {
+            const Vec2d px(x + 0.5, y + 0.5);
+            const auto back = cam.projectCamera(cam.directionCamera(px));
+            ASSERT_TRUE(back.has_value());
+            ASSERT_NEAR((*back - px).norm(), 0.0, 1e-9) << x << "," << y;
+        }
     }
 }
 

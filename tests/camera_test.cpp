@@ -407,5 +407,63 @@ TEST_P(BothRenderers, EquirectangularSeamAndPoles) {
     }
 }
 
+// A panorama covering part of the longitudes, anywhere: [0, 180], [90, 270], [−270, −90],
+// [170, 190] across ±180°, [1000, 1100]. Every pixel's direction projects back onto that pixel,
+// and the disk window faces the image's centre direction.
+TEST(CameraProjection, PartialPanoramasAnywhereRoundTripAndFaceTheirCentre) {
+    for (const auto& [from, to] : std::vector<std::pair<double, double>>{
+             {0, 180}, {90, 270}, {-270, -90}, {170, 190}, {1000, 1100}, {-90, 90}}) {
+        Camera cam = equirect(72, 36);
+        cam.R_wc = worldFromCameraFromMpeg({20, -10, 5});
+        cam.hor_min_deg = from, cam.hor_max_deg = to;
+        cam.ver_min_deg = -90, cam.ver_max_deg = 60;
+        const std::string range = std::to_string(from) + ", " + std::to_string(to);
+        for (int y = 0; y < cam.height; ++y) {
+            for (int x = 0; x < cam.width; ++x) {
+                const Vec2d px(x + 0.5, y + 0.5);
+                const auto back = cam.projectCamera(cam.directionCamera(px));
+                ASSERT_TRUE(back.has_value()) << range;
+                ASSERT_NEAR((*back - px).norm(), 0.0, 1e-9) << range << " at " << x << "," << y;
+            }
+        }
+        const Vec3d centre = cam.rayDirection({cam.width / 2.0, cam.height / 2.0});
+        EXPECT_NEAR((cam.windowAxis() - centre).norm(), 0.0, 1e-12) << range;
+    }
+}
+
+// Four hemispheres side by side, rendered into a hemisphere at their centre, with the inputs' and
+// the view's longitudes written as [0, 180], [90, 270] or [−270, −90] (the same images turned):
+// as whole as the same images written as [−90, 90] and turned by the camera's yaw.
+TEST_P(BothRenderers, PartialPanoramasRenderWhereverTheirLongitudesLie) {
+    const std::string method = GetParam();
+    SynthScene scene;
+    scene.objects.push_back({"room",
+                             Box{Vec3d(-3.5, -3, -1.5), Vec3d(4.5, 3.5, 2)},
+                             {noiseTexture({0.7, 0.6, 0.4}, {0.2, 0.3, 0.5}, 0.4), 0}});
+    // A hemisphere looking toward `yaw` + the middle of [from, to].
+    const auto hemisphere = [](const Vec3d& at, double from, double to, double yaw,
+                               const std::string& name) {
+        Camera cam = fullSphere(48, 48, at, yaw, name);
+        cam.hor_min_deg = from, cam.hor_max_deg = to;
+        return cam;
+    };
+    for (const auto& [from, yaw] :
+         std::vector<std::pair<double, double>>{{-90, 90}, {0, 0}, {90, -90}, {-270, 270}}) {
+        std::vector<Camera> rig;
+        for (int k = 0; k < 4; ++k) {
+            const Vec3d at(0, 0.06 * (k % 2 ? 1 : -1), 0.06 * (k / 2 ? 1 : -1));
+            rig.push_back(hemisphere(at, from, from + 180, yaw, "v" + std::to_string(k)));
+        }
+        const LightField lf = synthLightField(scene, rig, 1);
+        const Camera view = hemisphere({0, 0.01, -0.005}, from, from + 180, yaw, "view");
+        const Film film = renderAuto(method, lf, view);
+        ASSERT_TRUE(filmIsSane(film, rayWeightBound(method, lf)));
+        const Truth truth = truthOf(scene, view);
+        const Tolerance tol{method == "ray" ? 1e-3 : 2e-2, 0.95, 0.02,
+                            method == "ray" ? 30.0 : 26.0};
+        expectMatchesTruth(method, film, truth, "[" + std::to_string(from) + ", +180]", tol);
+    }
+}
+
 }  // namespace
 }  // namespace odibr

@@ -212,5 +212,26 @@ TEST(DepthCodec, ExrAttributeBeyondTheFileIsRefusedUpFront) {
     }
 }
 
+// Where a depth map declares invalid depth, code 0 stands for "no depth": a valid depth that
+// would quantise to it (at or beyond the far plane; at or before the near plane, linearly) takes
+// code 1, every other depth its own code; without the declaration code 0 is depth like any other.
+TEST(DepthCodec, ValidDepthNeverTakesTheInvalidCode) {
+    using Q = DepthQuantization;
+    const double near = 0.5, far = 10.0;
+    for (const Q q : {Q::Inverse, Q::Linear}) {
+        for (const int bits : {8, 10, 16}) {
+            for (const float z : {0.25f, 0.5f, 0.7f, 3.0f, 9.99f, 10.0f, 20.0f, 1e8f}) {
+                const std::uint32_t plain = quantizeDepth(z, bits, near, far, q);
+                EXPECT_EQ(depthCode(z, bits, near, far, q, false), plain) << z;
+                EXPECT_EQ(depthCode(z, bits, near, far, q, true), std::max(plain, 1u)) << z;
+            }
+            for (const float invalid : {0.0f, -1.0f, std::numeric_limits<float>::quiet_NaN()}) {
+                EXPECT_EQ(depthCode(invalid, bits, near, far, q, true), 0u);
+                EXPECT_EQ(depthCode(invalid, bits, near, far, q, false), 0u);
+            }
+        }
+    }
+}
+
 }  // namespace
 }  // namespace odibr

@@ -138,5 +138,51 @@ TEST(ForwardWarper, ThreadCountDoesNotChangeABit) {
     }
 }
 
+// Far walls (10 km, 20 km and the 1e8 m the loader accepts) warped into a 1 × 1 view and into
+// the camera itself, in every rounding mode: the depth comes back as it went in (the fixed-point
+// sums hold depths of any valid size).
+TEST(ForwardWarper, FarDepthsComeBackUnchanged) {
+    for (const float z : {1e4f, 2e4f, 1e8f}) {
+        LightField lf = oneCamera();
+        View& input = lf.views[0];
+        for (float& d : input.depth.pixels) d = d > 0 ? z : 0.0f;
+        Camera tiny = input.camera();
+        tiny.width = tiny.height = 1;
+        tiny.cx = tiny.cy = 0.5;
+        tiny.fx = tiny.fy = input.camera().fx / 24;
+        for (const Camera& view : {tiny, input.camera()}) {
+            for (const Rounding rounding : {Rounding::Nearest, Rounding::Four, Rounding::Hybrid}) {
+                const Film film = warp(lf, view, rounding);
+                for (std::size_t p = 0; p < film.holes.size(); ++p) {
+                    if (film.holes[p]) continue;
+                    ASSERT_NEAR(film.depth.pixels[p], z, 1e-6 * z)
+                        << z << " m, " << view.width << "² view, " << roundingName(rounding);
+                }
+                EXPECT_LT(film.holeFraction(), 0.1) << z << " m, " << roundingName(rounding);
+            }
+        }
+    }
+}
+
+// A view 10 cm in front of the wall, looking along it: the wall's points in one input column lie
+// 1e-12 m in front of its image plane and project far outside the image (beyond any int): they
+// are skipped, and the film holds only sane numbers.
+TEST(ForwardWarper, PointsJustInFrontOfTheViewsImagePlaneAreSkipped) {
+    const LightField lf = oneCamera();
+    const Camera& in = lf.views[0].camera();
+    const Vec3d on_wall = in.unprojectCamera({12.5, 10.5}, 2.0);
+    Camera view = in;
+    view.R_wc.col(2) = in.R_wc.col(0);  // along the wall
+    view.R_wc.col(0) = -in.R_wc.col(2);
+    view.C = in.toWorld(on_wall + Vec3d(-1e-12, 0.01, -0.1));
+    BlendSettings blend;
+    blend.window.radius = 1.0;  // wide enough for the lines through the wall's points
+    const auto shared = std::make_shared<const LightField>(lf);
+    for (const Rounding rounding : {Rounding::Nearest, Rounding::Four, Rounding::Hybrid}) {
+        const Film film = ForwardWarper(shared, blend, rounding).render(view);
+        EXPECT_TRUE(filmIsSane(film)) << roundingName(rounding);
+    }
+}
+
 }  // namespace
 }  // namespace odibr

@@ -228,7 +228,9 @@ TEST(Interrupt, AStoppedAtomicWriteLeavesNoTemporary) {
     EXPECT_TRUE(fs::is_empty(dir.path()));
 }
 
-TEST(Interrupt, SigintStopsARenderMidViewAndLeavesOnlyCompleteFiles) {
+// A render stopped part-way leaves nothing of itself: not the views it finished, nor the folder
+// it made; the rerun writes what an uninterrupted run writes.
+TEST(Interrupt, SigintStopsARenderMidViewAndLeavesNothing) {
     const test::ScratchDir work("interrupt-render");
     const fs::path views = work / "views.json", out = work / "out", reference = work / "ref";
     constexpr int kViews = 3;
@@ -248,42 +250,21 @@ TEST(Interrupt, SigintStopsARenderMidViewAndLeavesOnlyCompleteFiles) {
     EXPECT_NE(child.err().find("interrupted by SIGINT"), std::string::npos) << child.err();
     EXPECT_LT(seconds, 10.0) << "took " << seconds << " s to stop";
     std::printf("stopped %.3f s after SIGINT\n", seconds);
+    EXPECT_FALSE(fs::exists(out)) << "the render's folder is left";
 
-    EXPECT_TRUE(temporariesIn(out).empty()) << temporariesIn(out).front();
-    EXPECT_FALSE(fs::exists(out / "cameras.json"));
-    EXPECT_FALSE(fs::exists(out / "report.json"));
-    // Each view has all its files or none, and not every view was rendered.
-    int written = 0;
-    for (int i = 0; i < kViews; ++i) {
-        const FilmFiles files = filmFilesOf("r" + std::to_string(i));
-        const int present = int(fs::exists(out / files.color)) +
-                            int(fs::exists(out / files.depth)) + int(fs::exists(out / files.holes));
-        EXPECT_TRUE(present == 0 || present == 3) << "view r" << i << " has " << present;
-        written += present == 3;
-    }
-    EXPECT_GE(written, 1);
-    EXPECT_LT(written, kViews);
-
-    // The files left are those of an uninterrupted run; a rerun completes the output.
     const auto full = test::runOdibr(args + reference.string());
     ASSERT_EQ(full.exit_code, 0) << full.err;
-    const auto check = [&](const std::string& what) {
-        for (int i = 0; i < kViews; ++i) {
-            const FilmFiles files = filmFilesOf("r" + std::to_string(i));
-            if (!fs::exists(out / files.color)) continue;
-            EXPECT_EQ(test::readText(out / files.color), test::readText(reference / files.color))
-                << what << " " << files.color;
-            EXPECT_EQ(test::readText(out / files.holes), test::readText(reference / files.holes))
-                << what << " " << files.holes;
-            EXPECT_EQ(depthPixels(out / files.depth), depthPixels(reference / files.depth))
-                << what << " " << files.depth;
-        }
-    };
-    check("interrupted");
     const auto rerun = test::runOdibr(args + out.string());
     ASSERT_EQ(rerun.exit_code, 0) << rerun.err;
-    check("rerun");
-    EXPECT_TRUE(fs::exists(out / "r2.png"));
+    for (int i = 0; i < kViews; ++i) {
+        const FilmFiles files = filmFilesOf("r" + std::to_string(i));
+        EXPECT_EQ(test::readText(out / files.color), test::readText(reference / files.color))
+            << files.color;
+        EXPECT_EQ(test::readText(out / files.holes), test::readText(reference / files.holes))
+            << files.holes;
+        EXPECT_EQ(depthPixels(out / files.depth), depthPixels(reference / files.depth))
+            << files.depth;
+    }
     EXPECT_EQ(test::readText(out / "cameras.json"), test::readText(reference / "cameras.json"));
 }
 

@@ -86,67 +86,98 @@ TEST(RayRenderer, HitsAnalyticSurfacesWithinOneTenThousandth) {
     EXPECT_GE(double(close) / double(covered), 0.99) << close << " of " << covered;
 }
 
-// The forward warper and the ray renderer on the plane scene: both reproduce a virtual view.
+// A striped wall with a ball and a thin rod in front of it, seen by a 3 × 3 rig of 128² inputs,
+// and a view among them: silhouettes to anti-alias.
+struct Silhouettes {
+    SynthScene scene;
+    CameraSettings settings;
+    LightField lf;
+    Camera view;
+    Image truth_color, truth_depth;
+
+    Silhouettes() {
+        Texture stripes{Texture::Pattern::Stripes, Vec3d(0.9, 0.8, 0.3), Vec3d(0.1, 0.2, 0.5), 0.2,
+                        Vec3d::UnitY()};
+        scene.objects.push_back(
+            {"wall", Quad{Vec3d(3, -4, -4), Vec3d(0, 8, 0), Vec3d(0, 0, 8)}, {stripes, 0}});
+        Texture red{Texture::Pattern::Constant, Vec3d(0.9, 0.1, 0.1), Vec3d(0.9, 0.1, 0.1), 1};
+        scene.objects.push_back({"ball", Sphere{Vec3d(1.2, 0.1, 0.0), 0.25}, {red, 0}});
+        scene.objects.push_back({"rod", Cylinder{Vec3d(1.6, -0.35, -2), 0.012, 4}, {red, 0}});
+        settings.width = settings.height = 128;
+        settings.fov_deg = 70;
+        lf = synthLightField(scene, makeRig(parseRigSpec("plane:3:3:0.05"), settings), 4);
+        view = makeCamera(settings, "view", Vec3d(0, 0.012, -0.008),
+                          worldFromCameraFromMpeg({2, -1, 0}));
+        renderView(scene, view, 4, truth_color, truth_depth);
+    }
+
+    // The view with n × n rays per edge pixel and the band as s × s sub-pixels.
+    [[nodiscard]] Film render(int edge_samples, int subdivision) const {
+        RenderOptions options;
+        options.blend = blendFor(lf, {view});
+        options.edge_samples_per_axis = edge_samples;
+        options.edge_subdivision = subdivision;
+        return makeRenderer(std::make_shared<const LightField>(lf), options, {view})->render(view);
+    }
+
+    // Colour changes only on or beside the render's own depth edges (3 × 3 of an edge pixel);
+    // how many pixels changed.
+    [[nodiscard]] std::size_t changedOnlyBesideEdges(const Film& before, const Film& after) const {
+        EXPECT_EQ(after.depth.pixels, before.depth.pixels);
+        EXPECT_EQ(after.holes, before.holes);
+        std::size_t changed = 0;
+        for (int y = 0; y < view.height; ++y) {
+            for (int x = 0; x < view.width; ++x) {
+                const std::size_t p = std::size_t(y) * view.width + x;
+                if (std::equal(&after.rgb.pixels[3 * p], &after.rgb.pixels[3 * p + 3],
+                               &before.rgb.pixels[3 * p]))
+                    continue;
+                ++changed;
+                bool near_edge = false;
+                for (int ny = std::max(0, y - 1); ny <= std::min(view.height - 1, y + 1); ++ny) {
+                    for (int nx = std::max(0, x - 1); nx <= std::min(view.width - 1, x + 1); ++nx) {
+                        near_edge = near_edge ||
+                                    touchesDepthEdge(before.depth, nx, ny, kSameSurfaceThreshold);
+                    }
+                }
+                EXPECT_TRUE(near_edge) << x << "," << y;
+            }
+        }
+        return changed;
+    }
+
+    // PSNR of a film on the truth's depth-edge band.
+    [[nodiscard]] double bandPsnr(const Film& film) const {
+        const std::vector<std::uint8_t> band = depthEdgeBand(truth_depth);
+        std::vector<std::uint8_t> outside(band.size());
+        for (std::size_t p = 0; p < band.size(); ++p) outside[p] = !band[p] || film.holes[p];
+        return psnr8(srgbEncoded(film.rgb), srgbEncoded(truth_color), outside);
+    }
+};
+
 // The depth-edge band at sub-pixel scale changes colour in the band alone (depth and holes stay
 // the pixel centre's) and brings the colour of silhouettes closer to the anti-aliased truth.
 TEST(RayRenderer, SubpixelEdgeBandChangesOnlyItsColourAndSharpensSilhouettes) {
-    SynthScene scene;
-    Texture stripes{Texture::Pattern::Stripes, Vec3d(0.9, 0.8, 0.3), Vec3d(0.1, 0.2, 0.5), 0.2,
-                    Vec3d::UnitY()};
-    scene.objects.push_back(
-        {"wall", Quad{Vec3d(3, -4, -4), Vec3d(0, 8, 0), Vec3d(0, 0, 8)}, {stripes, 0}});
-    Texture red{Texture::Pattern::Constant, Vec3d(0.9, 0.1, 0.1), Vec3d(0.9, 0.1, 0.1), 1};
-    scene.objects.push_back({"ball", Sphere{Vec3d(1.2, 0.1, 0.0), 0.25}, {red, 0}});
-    scene.objects.push_back({"rod", Cylinder{Vec3d(1.6, -0.35, -2), 0.012, 4}, {red, 0}});
-    CameraSettings settings;
-    settings.width = settings.height = 128;
-    settings.fov_deg = 70;
-    const LightField lf =
-        synthLightField(scene, makeRig(parseRigSpec("plane:3:3:0.05"), settings), 4);
-    const Camera view =
-        makeCamera(settings, "view", Vec3d(0, 0.012, -0.008), worldFromCameraFromMpeg({2, -1, 0}));
-    Image truth_color, truth_depth;
-    renderView(scene, view, 4, truth_color, truth_depth);
-
-    const auto render = [&](int subdivision) {
-        RenderOptions options;
-        options.blend = blendFor(lf, {view});
-        options.edge_subdivision = subdivision;
-        return makeRenderer(std::make_shared<const LightField>(lf), options, {view})->render(view);
-    };
-    const Film pixel = render(1), sub = render(2);
-    EXPECT_EQ(sub.depth.pixels, pixel.depth.pixels);
-    EXPECT_EQ(sub.holes, pixel.holes);
-    // Colour changes only on or beside the render's own depth edges (3 × 3 of an edge pixel).
-    std::size_t changed = 0;
-    for (int y = 0; y < view.height; ++y) {
-        for (int x = 0; x < view.width; ++x) {
-            const std::size_t p = std::size_t(y) * view.width + x;
-            if (std::equal(&sub.rgb.pixels[3 * p], &sub.rgb.pixels[3 * p + 3],
-                           &pixel.rgb.pixels[3 * p]))
-                continue;
-            ++changed;
-            bool near_edge = false;
-            for (int ny = std::max(0, y - 1); ny <= std::min(view.height - 1, y + 1); ++ny) {
-                for (int nx = std::max(0, x - 1); nx <= std::min(view.width - 1, x + 1); ++nx) {
-                    near_edge =
-                        near_edge || touchesDepthEdge(pixel.depth, nx, ny, kSameSurfaceThreshold);
-                }
-            }
-            EXPECT_TRUE(near_edge) << x << "," << y;
-        }
-    }
-    EXPECT_GT(changed, 100u);
-    // On the truth's edge band, measured 29.28 dB at pixel scale and 29.55 dB with sub-pixels.
-    const std::vector<std::uint8_t> band = depthEdgeBand(truth_depth);
-    std::vector<std::uint8_t> outside(band.size());
-    for (std::size_t p = 0; p < band.size(); ++p) outside[p] = !band[p] || pixel.holes[p];
-    const Image reference = srgbEncoded(truth_color);
-    const double before = psnr8(srgbEncoded(pixel.rgb), reference, outside);
-    const double after = psnr8(srgbEncoded(sub.rgb), reference, outside);
+    const Silhouettes s;
+    const Film pixel = s.render(3, 1), sub = s.render(3, 2);
+    EXPECT_GT(s.changedOnlyBesideEdges(pixel, sub), 100u);
+    // Measured 29.28 dB at pixel scale and 29.55 dB with sub-pixels.
+    const double before = s.bandPsnr(pixel), after = s.bandPsnr(sub);
     EXPECT_GT(after, before + 0.15) << before << " -> " << after << " dB";
 }
 
+// The band's two settings act on their own: with one ray per edge pixel, sub-pixels of 2 × 2
+// and 4 × 4 still anti-alias the band's colour, each differently.
+TEST(RayRenderer, EdgeSubdivisionActsWithOneEdgeSample) {
+    const Silhouettes s;
+    const Film centre = s.render(1, 1), two = s.render(1, 2), four = s.render(1, 4);
+    EXPECT_GT(s.changedOnlyBesideEdges(centre, two), 100u);
+    EXPECT_GT(s.changedOnlyBesideEdges(centre, four), 100u);
+    EXPECT_NE(two.rgb.pixels, four.rgb.pixels);
+    EXPECT_GT(s.bandPsnr(two), s.bandPsnr(centre) + 0.15);
+}
+
+// The forward warper and the ray renderer on the plane scene: both reproduce a virtual view.
 TEST(Renderers, SyntheticPlaneViewAbove40dB) {
     const SynthScene scene = makeScene("plane");
     CameraSettings settings;
@@ -186,7 +217,7 @@ TEST(Renderers, EquirectangularInputsCoverEveryDirection) {
         one.views.push_back(lf.views.front());
         BlendSettings blend = blendFor(one, {own});
         // Anti-aliasing would re-filter the input's edges.
-        const std::unique_ptr<Renderer> renderer = test::rendererFor(method, one, blend, {}, 1);
+        const std::unique_ptr<Renderer> renderer = test::rendererFor(method, one, blend, {}, false);
         const Film identity = renderer->render(own);
         EXPECT_LT(identity.holeFraction(), 1e-3) << method;
         EXPECT_GE(psnrAgainst(identity, one.views.front().color), 45.0) << method;

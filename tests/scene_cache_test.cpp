@@ -21,8 +21,8 @@ namespace fs = std::filesystem;
 using namespace test;
 
 // Three 32² cameras that see the plane everywhere: 1024 valid pixels each, so each scene is
-// estimated at 1024 × 64 + 4096 bytes before it is built.
-constexpr std::size_t kEstimate = 1024 * 64 + 4096;
+// estimated at 1024 × (64 + 5) + 4096 bytes (surfels and per-pixel maps) before it is built.
+constexpr std::size_t kEstimate = 1024 * (64 + 5) + 4096;
 
 LightField threeCameras() {
     std::vector<Camera> rig = frontRig(cameraSettings(32, 32, 60));
@@ -107,7 +107,7 @@ TEST(SceneCache, RequireFitsThrowsNamingTheBytes) {
         EXPECT_EQ(e.field(), "max_memory_bytes");
         EXPECT_EQ(e.value(), "1.0 KiB");
         EXPECT_EQ(e.reason(),
-                  "view 'v1' needs 139264 bytes (136.0 KiB) for the surfel scenes of 2 cameras; "
+                  "view 'v1' needs 149504 bytes (146.0 KiB) for the surfel scenes of 2 cameras; "
                   "raise the memory budget or use fewer inputs");
     }
     SceneCache exact(lf, Vec3d::Zero(), {}, kEstimate);
@@ -117,8 +117,8 @@ TEST(SceneCache, RequireFitsThrowsNamingTheBytes) {
         (void)exact.acquire({1, 2});
         ADD_FAILURE() << "no error";
     } catch (const Error& e) {
-        EXPECT_EQ(e.value(), "68.0 KiB");
-        EXPECT_NE(e.reason().find("a view needs 139264 bytes"), std::string::npos) << e.reason();
+        EXPECT_EQ(e.value(), "73.0 KiB");
+        EXPECT_NE(e.reason().find("a view needs 149504 bytes"), std::string::npos) << e.reason();
     }
     EXPECT_EQ(exact.stats().builds, 0u);
 }

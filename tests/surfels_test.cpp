@@ -87,8 +87,8 @@ TEST(Surfels, OneSurfelPerValidPixel) {
 }
 
 // A tilted plane: every normal is the plane's (within float rounding), and every disc's radius
-// is the circumradius of its pixel's footprint on the plane, so that the discs of neighbouring
-// pixels cover the plane without cracks and reach no farther.
+// is the circumradius of its pixel's footprint on the plane (and its rounding margin), so that
+// the discs of neighbouring pixels cover the plane without cracks and reach no farther.
 TEST(Surfels, PlaneNormalsExactAndRadiiCoverThePixelFootprint) {
     // The plane n·p = d in the camera frame, met at 24° incidence on the axis and up to 45° in
     // the corners; neighbouring depths differ by less than the 5 % edge threshold.
@@ -108,8 +108,11 @@ TEST(Surfels, PlaneNormalsExactAndRadiiCoverThePixelFootprint) {
     for (std::size_t i = 0; i < s.size(); ++i) {
         const int x = int(s.pixel(i) % 48), y = int(s.pixel(i) / 48);
         worst_normal = std::max(worst_normal, (s.normal(i).cast<double>() - n_world).norm());
-        const double footprint = footprintCircumradius(v.camera(), x, y, cameraPoint(v, s, i), n);
-        worst_radius = std::max(worst_radius, std::abs(s.radius(i) / footprint - 1));
+        const Vec3d p = cameraPoint(v, s, i);
+        const double footprint = footprintCircumradius(v.camera(), x, y, p, n);
+        const double cover =
+            footprint + discCoverMargin(footprint, (s.centre(i).cast<double>()).norm());
+        worst_radius = std::max(worst_radius, std::abs(s.radius(i) / cover - 1));
         EXPECT_EQ(s.pixel_flags[s.pixel(i)] & kEdgePixel, 0) << x << "," << y;
     }
     // Measured: 3.5e-6 and 3.1e-6 (float depth and centres); discs facing the camera would miss
@@ -215,10 +218,11 @@ SynthScene grazingFloor(double wall_distance) {
     return scene;
 }
 
-// No surfel's radius exceeds max_stretch × its camera-facing footprint (within float
-// rounding, 1e-5 relative) unless the floor's footprint is larger: pixels whose inverse depth
-// is collinear with their neighbours' along both axes lie on a proven plane and cover their
-// whole footprint, however grazing; beside the horizon (no depth above) the cap still binds.
+// No surfel's radius exceeds max_stretch × its camera-facing footprint (with the discs'
+// margin, within float rounding: 1e-5 relative) unless the floor's footprint is larger: pixels
+// whose inverse depth is collinear with their neighbours' along both axes lie on a proven plane and
+// cover their whole footprint, however grazing; beside the horizon (no depth above) the cap still
+// binds.
 TEST(HardCases, GrazingSurfelsExceedTheRadiusCapOnlyOnAProvenPlane) {
     const SynthScene scene = grazingFloor(300);
     const Camera cam = perspectiveView(cameraSettings(48, 48), Vec3d::Zero(), {0, 0, 0});
@@ -240,7 +244,9 @@ TEST(HardCases, GrazingSurfelsExceedTheRadiusCapOnlyOnAProvenPlane) {
         const double footprint = footprintCircumradius(cam, x, y, p, floor_normal);
         const double radius = surfels.radius(i);
         ASSERT_TRUE(std::isfinite(radius) && radius > 0) << x << "," << y;
-        EXPECT_LE(radius, std::max(cap, footprint) * (1 + 1e-5)) << x << "," << y;
+        const double bound = std::max(cap, footprint);
+        EXPECT_LE(radius, (bound + discCoverMargin(bound, world.norm())) * (1 + 1e-5))
+            << x << "," << y;
         if (footprint > 1.01 * cap) {
             ++beyond_cap;
             uncapped += radius >= footprint * (1 - 1e-4);
@@ -272,6 +278,68 @@ TEST_P(BothRenderers, GrazingFloorGrowsNoDiscs) {
     EXPECT_LE(double(in_front), 0.005 * double(covered)) << method;
     const Tolerance tol{method == "ray" ? 1e-3 : 1e-2, 0.97, 0.05, 30};
     expectMatchesTruth(method, film, truth, "grazing floor", tol);
+}
+
+// One camera facing a flat wall and views at its own pose whose pixel centres fall exactly on
+// its pixel corners (half, a quarter, 2 × 2 and 1 × 1 of its resolution), beside them (31², 33²)
+// and on its pixel centres: every ray meets a disc, traced or gathered. A corner lies exactly
+// as far from the four discs around it as their radius.
+TEST(Surfels, RaysThroughExactPixelCornersMeetADisc) {
+    LightField lf;
+    lf.views.push_back(viewWithDepth(
+        64, 64, [](int, int) { return 2.0f; }, Vec3d::Zero(), {}, 90));
+    const auto shared = std::make_shared<const LightField>(lf);
+    for (const bool exact : {false, true}) {
+        RenderOptions options;
+        options.blend.window.radius = 0.1;
+        options.exact = exact;
+        const auto renderer = makeRenderer(shared, options, {});
+        for (const int n : {64, 32, 16, 2, 1, 31, 33}) {
+            const Film film =
+                renderer->render(perspectiveView(cameraSettings(n, n, 90), Vec3d::Zero(), {}));
+            EXPECT_EQ(film.holeFraction(), 0.0) << n << "² view" << (exact ? ", exact" : "");
+        }
+    }
+}
+
+// A floor out to the horizon, seen level, rolled 30°, and through a 0.1° field of view with the
+// horizon on the diagonal: no disc grows beyond kMaxPlaneStretch camera-facing footprints (the
+// building cost stays in proportion to the pixels), and each records a reach of at least its
+// radius in pixel pitches, up to the largest the flags hold.
+TEST(Surfels, DiscsBesideAHorizonStayBounded) {
+    const SynthScene scene = grazingFloor(300);
+    struct Case {
+        double roll_deg, fov_deg;
+    };
+    // The 0.1° view looks down at the floor's far edge, 300 m out.
+    for (const Case c : {Case{0, 90}, Case{30, 90}, Case{45, 0.1}}) {
+        const double pitch = c.fov_deg < 1 ? degrees(std::atan(0.3 / 300)) : 0.0;
+        const Camera cam = perspectiveView(cameraSettings(64, 64, c.fov_deg), Vec3d::Zero(),
+                                           {0, pitch, c.roll_deg});
+        const LightField lf = synthLightField(scene, {cam}, 1);
+        const SurfelSet surfels = buildSurfels(lf.views[0], Vec3d::Zero());
+        ASSERT_GT(surfels.size(), 64u * 16) << c.roll_deg << "° roll, " << c.fov_deg << "° fov";
+        std::size_t beyond_four = 0;
+        for (std::size_t i = 0; i < surfels.size(); ++i) {
+            const std::uint32_t pixel = surfels.pixel(i);
+            const int x = int(pixel % 64), y = int(pixel / 64);
+            const Vec3d p = cam.toCamera(surfels.centre(i).cast<double>() + surfels.origin);
+            const double circumradius = footprintCircumradius(cam, x, y, p, -p.normalized());
+            const double facing = circumradius + discCoverMargin(circumradius, p.norm());
+            const double radius = surfels.radius(i);
+            const std::string where = std::to_string(x) + "," + std::to_string(y) + " at " +
+                                      std::to_string(c.roll_deg) + "° roll, " +
+                                      std::to_string(c.fov_deg) + "° fov";
+            ASSERT_TRUE(std::isfinite(radius) && radius > 0) << where;
+            ASSERT_LE(radius, kMaxPlaneStretch * facing * (1 + 1e-5)) << where;
+            const double pitches = radius / facing * std::sqrt(0.5);
+            beyond_four += pitches > 4;
+            EXPECT_GE(discReachPixels(surfels.pixel_flags[pixel]),
+                      std::min(pitches, 0.5 * kMaxDiscReach) * (1 - 1e-6))
+                << where;
+        }
+        EXPECT_GT(beyond_four, 0u) << "some discs beside the horizon are long";
+    }
 }
 
 }  // namespace

@@ -3,6 +3,7 @@
 #include <fcntl.h>
 #include <signal.h>
 #include <spawn.h>
+#include <sys/resource.h>
 #include <sys/wait.h>
 #include <unistd.h>
 
@@ -47,6 +48,22 @@ CliResult runOdibr(const std::string& arguments) {
         std::string(ODIBR_BINARY) + " " + arguments + " >" + out.string() + " 2>" + err.string();
     const int status = std::system(command.c_str());
     return {WIFEXITED(status) ? WEXITSTATUS(status) : -1, readText(out), readText(err)};
+}
+
+std::size_t peakMemoryOfOdibr(const std::string& arguments) {
+    const std::string command = std::string(ODIBR_BINARY) + " " + arguments + " >/dev/null 2>&1";
+    const char* argv[] = {"/bin/sh", "-c", command.c_str(), nullptr};
+    pid_t pid = 0;
+    if (posix_spawn(&pid, "/bin/sh", nullptr, nullptr, const_cast<char**>(argv), environ) != 0) {
+        return 0;
+    }
+    // The shell execs the last command itself, so the child's peak is odibr's.
+    int status = 0;
+    rusage usage{};
+    if (::wait4(pid, &status, 0, &usage) != pid || !WIFEXITED(status) || WEXITSTATUS(status)) {
+        return 0;
+    }
+    return std::size_t(usage.ru_maxrss) * 1024;
 }
 
 const fs::path& outputOnce(const std::string& label,
@@ -137,11 +154,11 @@ LightField synthLightField(const SynthScene& scene, const std::vector<Camera>& c
 
 std::unique_ptr<Renderer> rendererFor(const std::string& method, const LightField& lf,
                                       const BlendSettings& blend, const std::vector<Camera>& views,
-                                      int edge_samples_per_axis) {
+                                      bool edge_pass) {
     RenderOptions options;
     options.method = methodFromName(method).value();
     options.blend = blend;
-    options.edge_samples_per_axis = edge_samples_per_axis;
+    if (!edge_pass) options.edge_samples_per_axis = options.edge_subdivision = 1;
     return makeRenderer(std::make_shared<const LightField>(lf), options, views);
 }
 

@@ -42,6 +42,10 @@ struct CliResult {
 // Runs the odibr binary with the given argument string (shell syntax).
 CliResult runOdibr(const std::string& arguments);
 
+// The peak resident memory, in bytes, of one run of the odibr binary with these arguments (shell
+// syntax, output discarded); 0 when it failed.
+std::size_t peakMemoryOfOdibr(const std::string& arguments);
+
 // The folder that `odibr ARGUMENTS(folder)` wrote, run once per test process and label (the
 // reference a test suite compares its other runs with); removed when the process ends. A
 // failing run fails the calling test.
@@ -61,11 +65,11 @@ LightField synthLightField(const SynthScene& scene, const std::vector<Camera>& c
                            int samples = 2);
 
 // A renderer of `method` ("ray" | "warp"), through the pipeline, with these blend settings
-// (a radius of 0 is chosen for `views`) and the other options at their defaults.
+// (a radius of 0 is chosen for `views`) and the other options at their defaults; without the
+// depth-edge pass (centre rays only) when `edge_pass` is false.
 std::unique_ptr<Renderer> rendererFor(const std::string& method, const LightField& lf,
                                       const BlendSettings& blend,
-                                      const std::vector<Camera>& views = {},
-                                      int edge_samples_per_axis = 3);
+                                      const std::vector<Camera>& views = {}, bool edge_pass = true);
 
 // Every file of a folder (not its subfolders) and its bytes, but those `skip` names.
 std::map<std::string, std::string> filesIn(

@@ -85,7 +85,7 @@ TEST(Yuv, DepthRoundTripsAreLosslessIn400And420) {
     }
     depth.at(3, 4) = 0;  // invalid: code 0
     for (const ChromaFormat chroma : {ChromaFormat::Yuv400, ChromaFormat::Yuv420}) {
-        const YuvFrame frame = depthToYuv(depth, 16, chroma, 0.5, 10);
+        const YuvFrame frame = depthToYuv(depth, 16, chroma, 0.5, 10, true);
         const fs::path file = dir / "depth.yuv";
         writeYuvFile(file, {frame, frame});
         const YuvFormat format{40, 30, 16, chroma};
@@ -94,7 +94,7 @@ TEST(Yuv, DepthRoundTripsAreLosslessIn400And420) {
         EXPECT_EQ(read.y, frame.y);
         const Image metres = depthFromYuv(read, 0.5, 10, true);
         EXPECT_EQ(metres.at(3, 4), 0.0f);
-        EXPECT_EQ(depthToYuv(metres, 16, chroma, 0.5, 10).y, frame.y);
+        EXPECT_EQ(depthToYuv(metres, 16, chroma, 0.5, 10, true).y, frame.y);
         // Within half a 16-bit step of inverse depth.
         const double step = (1 / 0.5 - 1 / 10.0) / 65535;
         EXPECT_NEAR(1 / metres.at(20, 10), 1 / depth.at(20, 10), 0.5 * step + 1e-9);
@@ -159,8 +159,8 @@ TEST(Yuv, VideoLightFieldLoadsAndRendersAsItsStills) {
         v.color = kept;
         const YuvFrame other = rgbToYuv(testColours(64, 64, 0), 10, e.yuv);
         writeYuvFile(dir / e.color_file, {other, colour});
-        const YuvFrame depth =
-            depthToYuv(v.depth, 16, ChromaFormat::Yuv400, e.camera.depth_near, e.camera.depth_far);
+        const YuvFrame depth = depthToYuv(v.depth, 16, ChromaFormat::Yuv400, e.camera.depth_near,
+                                          e.camera.depth_far, true);
         writeYuvFile(dir / e.depth_file, {depth, depth});
         list.cameras.push_back(e);
     }
@@ -215,7 +215,7 @@ void writeVideoLightField(const fs::path& dir, int colour_bits, ChromaFormat dep
             Image z(24, 18, 1);
             for (int p = 0; p < 24 * 18; ++p) z.pixels[p] = float(1 + 0.01 * p + 0.5 * f);
             z.pixels[5] = 0;
-            depth.push_back(depthToYuv(z, 16, depth_chroma, 0.5, 20));
+            depth.push_back(depthToYuv(z, 16, depth_chroma, 0.5, 20, true));
         }
         writeYuvFile(dir / e.color_file, colour);
         writeYuvFile(dir / e.depth_file, depth);

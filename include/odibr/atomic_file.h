@@ -8,6 +8,10 @@
 
 namespace odibr {
 
+// The temporary beside `target`: ".<stem>.tmp-<host>-<pid>-<n><extension>", unique to this
+// process and call also where several machines share the folder (shards of a cluster job).
+[[nodiscard]] std::filesystem::path temporaryFor(const std::filesystem::path& target);
+
 // Calls write(temporary) and renames the temporary onto target; on failure the temporary
 // is removed and the exception propagates. The temporary keeps target's extension so that
 // format-by-extension writers (image codecs) pick the right format.

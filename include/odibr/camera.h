@@ -24,6 +24,11 @@ struct Distortion {
     [[nodiscard]] Vec2d distort(const Vec2d& n) const;
     // Inverse of distort() by Newton iteration; exact to ~1e-14 inside the valid field of view.
     [[nodiscard]] Vec2d undistort(const Vec2d& d) const;
+    // Whether undistort(d) converges to the root joined to the centre without a fold.
+    [[nodiscard]] bool invertsAt(const Vec2d& d) const;
+
+  private:
+    [[nodiscard]] Eigen::Matrix2d jacobian(const Vec2d& n) const;  // of distort()
 };
 
 struct Camera {
@@ -47,13 +52,10 @@ struct Camera {
     double depth_near = 0, depth_far = 0;  // declared depth range in metres (0 when unknown)
 
     [[nodiscard]] Vec3d axis() const { return R_wc.col(2); }
-    // The axis of the camera's disk window (see disk_window.h): zero for an equirectangular
+    // The axis of the camera's disk window (see disk_window.h), in world space: the optical
+    // axis, or the direction of an equirectangular image's centre; zero for an equirectangular
     // camera wider than a hemisphere, which looks every way and whose disk faces every ray.
-    [[nodiscard]] Vec3d windowAxis() const {
-        const bool omnidirectional =
-            projection == Projection::Equirectangular && hor_max_deg - hor_min_deg > 180.0;
-        return omnidirectional ? Vec3d::Zero() : axis();
-    }
+    [[nodiscard]] Vec3d windowAxis() const;
     [[nodiscard]] Vec3d toCamera(const Vec3d& world) const {
         return R_wc.transpose() * (world - C);
     }
@@ -94,6 +96,9 @@ struct Camera {
     [[nodiscard]] double pixelSolidAngle(const Vec2d& px) const;
     // Whether a world-space direction falls inside the image (the camera sees that way).
     [[nodiscard]] bool seesDirection(const Vec3d& world_dir) const;
+    // A pixel position where the lens distortion cannot be inverted (no ray, or a ray beyond a
+    // fold of the model), or nothing when every pixel has its one ray.
+    [[nodiscard]] std::optional<Vec2d> distortionFold() const;
 };
 
 }  // namespace odibr

@@ -24,5 +24,10 @@ constexpr float kMaxValidDepth = 1e8f;
                                      DepthQuantization quantization);
 [[nodiscard]] std::uint32_t quantizeDepth(double z, int bits, double near, double far,
                                           DepthQuantization quantization);
+// The code a depth map stores for a depth: 0 for invalid depth. Where the map declares invalid
+// depth (HasInvalidDepth), code 0 means "no depth", so a valid depth that would quantise to it
+// (at or beyond far; at or before near, linearly) takes code 1.
+[[nodiscard]] std::uint32_t depthCode(float z, int bits, double near, double far,
+                                      DepthQuantization quantization, bool has_invalid_depth);
 
 }  // namespace odibr

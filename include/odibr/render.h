@@ -69,12 +69,11 @@ struct RenderOptions {
     // Ray renderer only; its blend and memory budget are taken from the fields here.
     SurfelSettings surfels;
     int tile_size = 16;
-    // Colour of a pixel on a depth edge of the view from n × n stratified rays (1: the centre
-    // ray only, and no edge pass at all).
+    // Colour of a pixel on a depth edge of the view from at least n × n stratified rays.
     int edge_samples_per_axis = 3;
     // The view's depth-edge band (dilated by a pixel) rendered as s × s sub-pixels of 1/s the
-    // footprint, each on an edge taking the stratified rays, box-averaged in linear light
-    // (1: the band at pixel scale).
+    // footprint, each on an edge taking ⌈n / s⌉² stratified rays, box-averaged in linear light
+    // (1: the band at pixel scale). The two act on their own; n = s = 1: the centre rays alone.
     int edge_subdivision = 2;
     // Ray renderer: trace every active camera of a ray. By default only the strongest are traced
     // when they agree on the surface, and the others' hits are taken from their depth maps
@@ -198,8 +197,8 @@ struct FolderRender {
     // Each view's colour and depth as raw YUV files instead (frames appended; 4:2:0 colour and
     // depth at the first input's bit depths and colour conversion, holes as depth code 0).
     bool yuv_output = false;
-    // With frames: output frame k moves every view by poses[k] (cameraMovedBy); none: views
-    // stay.
+    // A pose trace: line k moves every view in frame k of the light field (cameraMovedBy),
+    // whichever frames are rendered (line `frames.start` moves the first); none: views stay.
     std::vector<Pose> poses;
     // Called once set-up is done (per frame), after each view is written and after each frame
     // (its index from 0 and its seconds).
@@ -208,6 +207,10 @@ struct FolderRender {
     std::function<void(std::size_t frame, double seconds)> on_frame;
 };
 RenderReport renderToFolder(const FolderRender& request, const RenderOptions& options);
+
+// The trace's poses of the rendered frames (line start + k for output frame k; the first line
+// for a still render); refused when the trace ends before the last of them.
+[[nodiscard]] std::vector<Pose> posesOfFrames(const std::vector<Pose>& trace, FrameRange frames);
 
 // The report as `odibr render` writes it to report.json.
 [[nodiscard]] std::string reportJson(const RenderReport& report);

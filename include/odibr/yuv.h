@@ -92,9 +92,10 @@ struct YuvColour {
 [[nodiscard]] Image depthFromYuv(const YuvFrame& frame, double near, double far,
                                  bool zero_is_invalid,
                                  DepthQuantization quantization = DepthQuantization::Inverse);
-// The frame of a depth map (metres, 0 = invalid: code 0) in the given chroma format.
+// The frame of a depth map (metres) in the given chroma format: invalid depth takes code 0,
+// which valid depth then never takes when `zero_is_invalid` (depthCode).
 [[nodiscard]] YuvFrame depthToYuv(const Image& depth, int bits, ChromaFormat chroma, double near,
-                                  double far,
+                                  double far, bool zero_is_invalid,
                                   DepthQuantization quantization = DepthQuantization::Inverse);
 
 }  // namespace odibr

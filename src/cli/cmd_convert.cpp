@@ -36,18 +36,28 @@ Image encoded(const Image& linear) {
 }
 
 // The depth map as integer codes at `bits` in [0, 1] values of a 16-bit PNG; 0 = invalid.
-Image depthCodes(const Image& depth, const CameraEntry& entry, int bits) {
+Image depthCodes(const Image& depth, const CameraEntry& entry, int bits, bool has_invalid_depth) {
     Image codes(depth.width, depth.height, 1);
     const Camera& cam = entry.camera;
     for (std::size_t p = 0; p < depth.pixels.size(); ++p) {
-        const float z = depth.pixels[p];
-        const std::uint32_t code =
-            isValidDepth(z)
-                ? quantizeDepth(z, bits, cam.depth_near, cam.depth_far, entry.depth_quantization)
-                : 0;
+        const std::uint32_t code = depthCode(depth.pixels[p], bits, cam.depth_near, cam.depth_far,
+                                             entry.depth_quantization, has_invalid_depth);
         codes.pixels[p] = float(code) / 65535.0f;
     }
     return codes;
+}
+
+// Whether some frame of the range has a pixel without depth (which code 0 must then stand for
+// in integer files).
+bool anyInvalidDepth(const fs::path& dir, const CameraEntry& source, FrameRange range) {
+    if (source.has_invalid_depth) return true;
+    for (std::size_t k = 0; k < range.count; ++k) {
+        const std::size_t frame = range.start + k;
+        std::size_t invalid = 0;
+        (void)loadDepth(depthFileOf(dir, source, frame), source, invalid, frame);
+        if (invalid > 0) return true;
+    }
+    return false;
 }
 
 // One camera's frames, converted; returns its entry in the new cameras.json.
@@ -55,28 +65,29 @@ CameraEntry convertCamera(const fs::path& dir, const CameraEntry& source, FrameR
                           Target target, int color_bits, const fs::path& out) {
     const Camera& cam = source.camera;
     CameraEntry entry = source;
+    entry.has_invalid_depth = anyInvalidDepth(dir, source, range);
     std::vector<YuvFrame> colour_frames, depth_frames;
-    bool any_invalid = false;
     const bool sequence = range.count > 1;
     for (std::size_t k = 0; k < range.count; ++k) {
         const std::size_t frame = range.start + k;
         const Image colour = loadColor(colorFileOf(dir, source, frame), source, frame);
         std::size_t invalid = 0;
         const Image depth = loadDepth(depthFileOf(dir, source, frame), source, invalid, frame);
-        any_invalid = any_invalid || invalid > 0;
         if (target == Target::Yuv) {
             colour_frames.push_back(rgbToYuv(encoded(colour), color_bits, source.yuv));
             depth_frames.push_back(depthToYuv(depth, source.bit_depth_depth, source.depth_chroma,
                                               cam.depth_near, cam.depth_far,
-                                              source.depth_quantization));
+                                              entry.has_invalid_depth, source.depth_quantization));
             continue;
         }
         const std::string suffix = sequence ? "_" + frameFileName("%04d", k) : std::string();
         if (target == Target::Png) {
             writeImageFile(out / (cam.name + "_color" + suffix + ".png"), encoded(colour),
                            SampleType::Uint16);
-            writeImageFile(out / (cam.name + "_depth" + suffix + ".png"),
-                           depthCodes(depth, source, source.bit_depth_depth), SampleType::Uint16);
+            writeImageFile(
+                out / (cam.name + "_depth" + suffix + ".png"),
+                depthCodes(depth, source, source.bit_depth_depth, entry.has_invalid_depth),
+                SampleType::Uint16);
         } else {
             writeImageFile(out / (cam.name + "_color" + suffix + ".exr"), colour,
                            SampleType::Float);
@@ -106,7 +117,6 @@ CameraEntry convertCamera(const fs::path& dir, const CameraEntry& source, FrameR
             entry.depth_file = cam.name + "_depth" + pattern + ".exr";
             break;
     }
-    entry.has_invalid_depth = source.has_invalid_depth || any_invalid;
     // Depth is loaded as planar z for perspective cameras, distance for equirectangular ones.
     entry.depth_is_distance = cam.projection == Projection::Equirectangular;
     return entry;

@@ -139,7 +139,7 @@ Subcommand addExtend(CLI::App& app) {
     sub->add_option("--zband", args->zband, "Relative depth band that blends with the nearest")
         ->capture_default_str();
     sub->add_option("--edge-samples", args->edge_samples,
-                    "n x n colour rays for pixels on a depth edge (1 = off)")
+                    "At least n x n colour rays for pixels on a depth edge")
         ->capture_default_str()
         ->check(CLI::Range(1, 8));
     sub->add_option("--edge-subdivision", args->edge_subdivision,

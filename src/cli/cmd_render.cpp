@@ -190,7 +190,7 @@ Subcommand addRender(CLI::App& app) {
     sub->add_flag("--cubemap", args->cubemap,
                   "Render each view as six 90° faces <Name>_px, _nx, _py, _ny, _pz, _nz");
     sub->add_option("--edge-samples", args->edge_samples,
-                    "Ray renderer: n × n colour rays for pixels on a depth edge (1 = off)")
+                    "Ray renderer: at least n × n colour rays for pixels on a depth edge")
         ->capture_default_str()
         ->check(CLI::Range(1, 8));
     sub->add_option("--edge-subdivision", args->edge_subdivision,

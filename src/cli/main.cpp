@@ -72,7 +72,7 @@ int main(int argc, char** argv) {
         }
         return 2;
     } catch (const odibr::Interrupted& e) {
-        std::cerr << "odibr: " << e.what() << "; the files written so far are complete\n";
+        std::cerr << "odibr: " << e.what() << "; nothing is left half-written\n";
         return e.exitCode();
     } catch (const odibr::Error& e) {
         // The library names its option fields; the user knows them by their flags.

@@ -9,6 +9,7 @@
 
 #include "odibr/atomic_file.h"
 #include "odibr/error.h"
+#include "odibr/lightfield.h"
 
 namespace odibr {
 
@@ -71,10 +72,31 @@ std::string fnv1a(const std::string& text) {
     return out;
 }
 
-nlohmann::json inputRecord(const CameraList& inputs) {
+namespace {
+
+// The size of a file, "-" when it cannot be read. Not its modification time: the nodes of a
+// cluster job may each read their own copy of the inputs.
+std::string fileStamp(const fs::path& file) {
+    std::error_code error;
+    const auto size = fs::file_size(file, error);
+    return error ? "-" : std::to_string(size);
+}
+
+}  // namespace
+
+nlohmann::json inputRecord(const CameraList& inputs, const fs::path& dir) {
+    std::string files;
+    const std::size_t frames = std::size_t(std::max(inputs.frames, 1));
+    for (const CameraEntry& entry : inputs.cameras) {
+        for (std::size_t k = 0; k < frames; ++k) {
+            files += fileStamp(colorFileOf(dir, entry, k)) + " " +
+                     fileStamp(depthFileOf(dir, entry, k)) + "\n";
+        }
+    }
     return {{"content_name", inputs.content_name},
             {"cameras", inputs.cameras.size()},
-            {"fingerprint", fnv1a(cameraListText(inputs))}};
+            {"fingerprint", fnv1a(cameraListText(inputs))},
+            {"files", fnv1a(files)}};
 }
 
 void claimJobFile(const fs::path& file, const json& definition, const JobKind& kind) {

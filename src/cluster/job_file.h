@@ -14,9 +14,11 @@ namespace odibr {
 // 16 hex digits of the 64-bit FNV-1a hash of `text`.
 [[nodiscard]] std::string fnv1a(const std::string& text);
 
-// A job's record of its inputs: their content name, camera count and a fingerprint of their
-// camera list, so that a rerun on other inputs is refused.
-[[nodiscard]] nlohmann::json inputRecord(const CameraList& inputs);
+// A job's record of its inputs in folder `dir`: their content name, camera count and a
+// fingerprint of their camera list and of the size of every colour and depth file (all
+// frames), so that a rerun on other or regenerated inputs is refused.
+[[nodiscard]] nlohmann::json inputRecord(const CameraList& inputs,
+                                         const std::filesystem::path& dir);
 
 // What kind of job a file holds: its "format" value and, for messages, the command that runs
 // it ("extend") and what the job is called ("extension job").

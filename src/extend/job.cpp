@@ -55,7 +55,7 @@ ExtendJob planJob(const ExtendOptions& options, const LightField& inputs) {
 
     json& d = job.definition;
     d["format"] = kExtendJob.format;
-    d["input"] = inputRecord(input_list);
+    d["input"] = inputRecord(input_list, options.light_field);
     d["volume"] = {{"shape", volumeSpecText(volume)}, {"centre", vec(volume.centre)}};
     d["covering"] = {{"lattice", latticeName(options.covering.lattice)},
                      {"max_dist", options.covering.max_dist},

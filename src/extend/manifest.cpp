@@ -99,7 +99,7 @@ void Manifest::write() const {
 
 void removeStaleTemporaries(const fs::path& dir, const std::vector<std::string>& views,
                             const std::string& manifest_name) {
-    // Temporaries are named ".<stem>.tmp-<pid><extension>" (atomic_file.h).
+    // Temporaries are named ".<stem>.tmp-<host>-<pid>-<n><extension>" (atomic_file.h).
     std::set<std::string> stems = {fs::path(manifest_name).stem().string()};
     for (const std::string& view : views) {
         const FilmFiles files = filmFilesOf(view);

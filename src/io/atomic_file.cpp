@@ -2,6 +2,8 @@
 
 #include <unistd.h>
 
+#include <atomic>
+#include <cstdio>
 #include <fstream>
 #include <system_error>
 
@@ -11,11 +13,22 @@ namespace odibr {
 
 namespace fs = std::filesystem;
 
+fs::path temporaryFor(const fs::path& target) {
+    static std::atomic<unsigned> counter{0};
+    char host[256] = "host";
+    if (::gethostname(host, sizeof host - 1) != 0) std::snprintf(host, sizeof host, "host");
+    host[sizeof host - 1] = '\0';
+    for (char* c = host; *c; ++c) {
+        if (*c == '/' || *c == '.') *c = '_';  // a plain name, whose stem ends at ".tmp-"
+    }
+    return target.parent_path() /
+           ("." + target.stem().string() + ".tmp-" + host + "-" + std::to_string(::getpid()) + "-" +
+            std::to_string(counter++) + target.extension().string());
+}
+
 void writeAtomically(const fs::path& target,
                      const std::function<void(const fs::path& temporary)>& write) {
-    const fs::path temporary =
-        target.parent_path() / ("." + target.stem().string() + ".tmp-" +
-                                std::to_string(::getpid()) + target.extension().string());
+    const fs::path temporary = temporaryFor(target);
     try {
         write(temporary);
         fs::rename(temporary, target);

@@ -2,6 +2,7 @@
 
 #include <algorithm>
 #include <cmath>
+#include <cstdio>
 #include <fstream>
 #include <iterator>
 #include <nlohmann/json.hpp>
@@ -263,6 +264,14 @@ CameraEntry readCamera(const std::string& file, const json& object, std::size_t 
         if (r.has("Distortion")) {
             const auto d = r.numbers<5>("Distortion");
             cam.distortion = {d[0], d[1], d[2], d[3], d[4]};
+            if (const auto fold = cam.distortionFold()) {
+                char where[64];
+                std::snprintf(where, sizeof where, "(%.1f, %.1f)", fold->x(), fold->y());
+                throw r.error("Distortion", std::string("the model cannot be inverted at pixel ") +
+                                                where +
+                                                " (it folds back inside the image, where a pixel "
+                                                "would have two rays or none)");
+            }
         }
     } else {
         // No default: a partial panorama read as the full sphere would put every pixel in the

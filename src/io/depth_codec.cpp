@@ -20,4 +20,11 @@ std::uint32_t quantizeDepth(double z, int bits, double near, double far,
     return std::uint32_t(std::lround(std::clamp(t, 0.0, 1.0) * max_level));
 }
 
+std::uint32_t depthCode(float z, int bits, double near, double far, DepthQuantization quantization,
+                        bool has_invalid_depth) {
+    if (!isValidDepth(z)) return 0;
+    const std::uint32_t code = quantizeDepth(z, bits, near, far, quantization);
+    return has_invalid_depth ? std::max(code, 1u) : code;
+}
+
 }  // namespace odibr

@@ -1,12 +1,11 @@
 #include "odibr/yuv.h"
 
-#include <unistd.h>
-
 #include <algorithm>
 #include <cctype>
 #include <cmath>
 #include <fstream>
 
+#include "odibr/atomic_file.h"
 #include "odibr/error.h"
 
 namespace odibr {
@@ -146,8 +145,7 @@ void writeYuvFile(const fs::path& file, const std::vector<YuvFrame>& frames) {
 
 YuvWriter::YuvWriter(fs::path file)
     : m_file(std::move(file)),
-      m_temporary(m_file.parent_path() /
-                  ("." + m_file.filename().string() + ".tmp-" + std::to_string(::getpid()))),
+      m_temporary(temporaryFor(m_file)),
       m_out(m_temporary, std::ios::binary) {
     if (!m_out) throw Error(m_file.string(), "", "", "cannot write file");
 }
@@ -235,16 +233,14 @@ Image depthFromYuv(const YuvFrame& frame, double near, double far, bool zero_is_
 }
 
 YuvFrame depthToYuv(const Image& depth, int bits, ChromaFormat chroma, double near, double far,
-                    DepthQuantization quantization) {
+                    bool zero_is_invalid, DepthQuantization quantization) {
     const YuvFormat f{depth.width, depth.height, bits, chroma};
     YuvFrame frame{f, std::vector<std::uint16_t>(planeSamples(f)),
                    std::vector<std::uint16_t>(chromaSamples(f), std::uint16_t(1u << (bits - 1))),
                    std::vector<std::uint16_t>(chromaSamples(f), std::uint16_t(1u << (bits - 1)))};
     for (std::size_t p = 0; p < frame.y.size(); ++p) {
-        const float z = depth.pixels[p];
-        frame.y[p] = isValidDepth(z)
-                         ? std::uint16_t(quantizeDepth(z, bits, near, far, quantization))
-                         : std::uint16_t(0);
+        frame.y[p] = std::uint16_t(
+            depthCode(depth.pixels[p], bits, near, far, quantization, zero_is_invalid));
     }
     return frame;
 }

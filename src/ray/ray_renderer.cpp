@@ -134,6 +134,10 @@ bool sampleOnSurface(const View& view, const SurfelSet& surfels, unsigned surfel
     const Camera& cam = view.camera();
     const std::vector<std::uint8_t>& flags = surfels.pixel_flags;
     const std::uint32_t own_pixel = surfels.pixel(surfel);
+    // A hit far out on a wide disc may project arbitrarily far (beyond any int) from the image.
+    if (!(px.x() > -2 && px.y() > -2 && px.x() < cam.width + 2 && px.y() < cam.height + 2)) {
+        return false;
+    }
     const double fx = px.x() - 0.5, fy = px.y() - 0.5;
     const int x0 = int(std::floor(fx)), y0 = int(std::floor(fy));
     const double ax = fx - x0, ay = fy - y0;
@@ -171,8 +175,7 @@ bool sampleOnSurface(const View& view, const SurfelSet& surfels, unsigned surfel
                 const float z = view.depth.at(x, y);
                 agrees = z > 0 && sameSurface(z, own_depth, edge_threshold);
                 if (z > 0 && !agrees) {
-                    const double denom = cam.directionCamera({x + 0.5, y + 0.5}).dot(plane_normal);
-                    const double predicted = std::abs(denom) < 1e-12 ? 0.0 : plane / denom;
+                    const double predicted = depthOnPlane(cam, x, y, plane_normal, plane);
                     agrees = predicted > 0 && sameSurface(z, float(predicted), edge_threshold);
                 }
             }
@@ -276,6 +279,12 @@ void fillOutsideMask(Image& fine_depth, const std::vector<std::uint8_t>& mask, c
 }
 
 }  // namespace
+
+std::size_t estimatedSceneBytes(const LightField& light_field) {
+    std::size_t total = 0;
+    for (const View& view : light_field.views) total += estimatedSceneBytes(view);
+    return total;
+}
 
 RaySettings raySettingsOf(const RenderOptions& options, double radius) {
     RaySettings settings;
@@ -394,28 +403,38 @@ struct RayRenderer::Impl {
             }
             if (!any) return;
             thread_local TileCameras tile;
-            tile.slots.clear();
-            tile.ranks.clear();
-            tile.windows.clear();
-            for (int c : camerasWithinWindow(pixelRegionCone(view, x0, y0, x1, y1), cameras,
-                                             settings.blend.window.radius, &ctx.candidates)) {
-                const int slot = int(std::find(ctx.candidates.begin(), ctx.candidates.end(), c) -
-                                     ctx.candidates.begin());
-                tile.slots.push_back(slot);
-                tile.ranks.push_back(name_rank[c]);
-                tile.windows.add(ctx.windows[slot]);
-            }
+            selectTileCameras(ctx, x0, y0, x1, y1, tile);
             TraceCounts counts;
             for (int y = y0; y < y1; ++y) {
                 for (int x = x0; x < x1; ++x) {
                     if (marked(x, y)) per_pixel(x, y, tile, counts);
                 }
             }
-            rays.fetch_add(counts.rays, std::memory_order_relaxed);
-            camera_rays.fetch_add(counts.camera_rays, std::memory_order_relaxed);
-            queries.fetch_add(counts.queries, std::memory_order_relaxed);
-            gathered.fetch_add(counts.gathered, std::memory_order_relaxed);
+            addCounts(counts);
         });
+    }
+
+    // The cameras whose windows some ray of the pixel rectangle [x0, x1) × [y0, y1) may cross.
+    void selectTileCameras(const ViewContext& ctx, int x0, int y0, int x1, int y1,
+                           TileCameras& tile) const {
+        tile.slots.clear();
+        tile.ranks.clear();
+        tile.windows.clear();
+        for (int c : camerasWithinWindow(pixelRegionCone(ctx.view, x0, y0, x1, y1), cameras,
+                                         settings.blend.window.radius, &ctx.candidates)) {
+            const int slot = int(std::find(ctx.candidates.begin(), ctx.candidates.end(), c) -
+                                 ctx.candidates.begin());
+            tile.slots.push_back(slot);
+            tile.ranks.push_back(name_rank[c]);
+            tile.windows.add(ctx.windows[slot]);
+        }
+    }
+
+    void addCounts(const TraceCounts& counts) const {
+        rays.fetch_add(counts.rays, std::memory_order_relaxed);
+        camera_rays.fetch_add(counts.camera_rays, std::memory_order_relaxed);
+        queries.fetch_add(counts.queries, std::memory_order_relaxed);
+        gathered.fetch_add(counts.gathered, std::memory_order_relaxed);
     }
 
     // Traces the ray through a continuous pixel position: its active cameras (by the disk
@@ -606,13 +625,24 @@ struct RayRenderer::Impl {
                const Vec2d& px, double pixel_angle, bool own_hits, Shaded& out) const;
     // The pixel-centre rays of a view (of the pixels `mask` marks when it is given).
     Film centrePass(const ViewContext& ctx, const std::vector<std::uint8_t>* mask) const;
+    // The shading of the pixel centre (x, y) of a view into pixel p of a film; false for a hole.
+    bool shadeCentre(const ViewContext& ctx, const TileCameras& tile, TraceCounts& counts, int x,
+                     int y, Film& film, std::size_t p) const;
     // The colour of the film's pixels on its own depth edges from n × n stratified rays.
     void stratifiedEdgePass(const ViewContext& ctx, Film& film,
                             const std::vector<std::uint8_t>* mask, int n) const;
+    // The mean colour of n × n stratified own-hit rays through view pixel (x, y); false when
+    // none hits.
+    bool stratifiedColour(const ViewContext& ctx, const TileCameras& tile, TraceCounts& counts,
+                          int x, int y, int n, double* rgb) const;
     // The colour of the film's edge band from s × s sub-pixels: edges are decided on the
-    // sub-pixels' depth and each sub-pixel's colour weights its own, smaller footprint.
+    // sub-pixels' depth and each sub-pixel's colour weights its own, smaller footprint. The
+    // sub-pixels are held one tile of the view at a time.
     void subpixelEdgePass(const Camera& view, Film& film,
                           const std::vector<std::uint8_t>* mask) const;
+    // subpixelEdgePass on the band pixels of one tile [x0, x1) × [y0, y1).
+    void subpixelTile(const ViewContext& fine_ctx, int s, int x0, int y0, int x1, int y1,
+                      const std::vector<std::uint8_t>& band, Film& film) const;
 
     // The blending weights of a hit (blend.h), the detail from the view pixel's footprint on
     // the surfel against the camera pixel's (the surfel radius).
@@ -724,6 +754,21 @@ bool RayRenderer::Impl::shade(const ViewContext& ctx, const TileCameras& tile, T
     return true;
 }
 
+bool RayRenderer::Impl::shadeCentre(const ViewContext& ctx, const TileCameras& tile,
+                                    TraceCounts& counts, int x, int y, Film& film,
+                                    std::size_t p) const {
+    Shaded s;
+    if (!shade(ctx, tile, counts, {x + 0.5, y + 0.5}, ctx.pixelAngleAt(x, y), false, s)) {
+        film.holes[p] = 1;
+        return false;
+    }
+    for (int k = 0; k < 3; ++k) film.rgb.pixels[3 * p + k] = float(s.rgb[k]);
+    if (has_flags) film.flag.pixels[p] = float(s.flag);
+    film.depth.pixels[p] = float(s.depth);
+    film.weight.pixels[p] = float(s.weight);
+    return true;
+}
+
 Film RayRenderer::Impl::centrePass(const ViewContext& ctx,
                                    const std::vector<std::uint8_t>* mask) const {
     const Camera& view = ctx.view;
@@ -733,18 +778,30 @@ Film RayRenderer::Impl::centrePass(const ViewContext& ctx,
         for (std::size_t p = 0; p < film.holes.size(); ++p) film.holes[p] = !(*mask)[p];
     }
     forEachPixel(ctx, mask, [&](int x, int y, const TileCameras& tile, TraceCounts& counts) {
-        const std::size_t p = std::size_t(y) * view.width + x;
-        Shaded s;
-        if (!shade(ctx, tile, counts, {x + 0.5, y + 0.5}, ctx.pixelAngleAt(x, y), false, s)) {
-            film.holes[p] = 1;
-            return;
-        }
-        for (int k = 0; k < 3; ++k) film.rgb.pixels[3 * p + k] = float(s.rgb[k]);
-        if (has_flags) film.flag.pixels[p] = float(s.flag);
-        film.depth.pixels[p] = float(s.depth);
-        film.weight.pixels[p] = float(s.weight);
+        (void)shadeCentre(ctx, tile, counts, x, y, film, std::size_t(y) * view.width + x);
     });
     return film;
+}
+
+bool RayRenderer::Impl::stratifiedColour(const ViewContext& ctx, const TileCameras& tile,
+                                         TraceCounts& counts, int x, int y, int n,
+                                         double* rgb) const {
+    // Each ray stands for its stratum: a footprint 1/n of the pixel's.
+    const double angle = ctx.pixelAngleAt(x, y) / n;
+    double sum[3] = {0, 0, 0};
+    int samples = 0;
+    for (int j = 0; j < n; ++j) {
+        for (int i = 0; i < n; ++i) {
+            Shaded s;
+            if (!shade(ctx, tile, counts, {x + (i + 0.5) / n, y + (j + 0.5) / n}, angle, true, s))
+                continue;
+            for (int k = 0; k < 3; ++k) sum[k] += s.rgb[k];
+            ++samples;
+        }
+    }
+    if (samples == 0) return false;
+    for (int k = 0; k < 3; ++k) rgb[k] = sum[k] / samples;
+    return true;
 }
 
 void RayRenderer::Impl::stratifiedEdgePass(const ViewContext& ctx, Film& film,
@@ -755,23 +812,9 @@ void RayRenderer::Impl::stratifiedEdgePass(const ViewContext& ctx, Film& film,
     forEachPixel(ctx, mask, [&](int x, int y, const TileCameras& tile, TraceCounts& counts) {
         const std::size_t p = std::size_t(y) * view.width + x;
         if (film.holes[p] || !touchesDepthEdge(centre_depth, x, y, threshold)) return;
-        // Each ray stands for its stratum: a footprint 1/n of the pixel's.
-        const double angle = ctx.pixelAngleAt(x, y) / n;
-        double sum[3] = {0, 0, 0};
-        int samples = 0;
-        for (int j = 0; j < n; ++j) {
-            for (int i = 0; i < n; ++i) {
-                Shaded s;
-                if (!shade(ctx, tile, counts, {x + (i + 0.5) / n, y + (j + 0.5) / n}, angle, true,
-                           s))
-                    continue;
-                for (int k = 0; k < 3; ++k) sum[k] += s.rgb[k];
-                ++samples;
-            }
-        }
-        if (samples > 0) {
-            for (int k = 0; k < 3; ++k) film.rgb.pixels[3 * p + k] = float(sum[k] / samples);
-        }
+        double rgb[3];
+        if (!stratifiedColour(ctx, tile, counts, x, y, n, rgb)) return;
+        for (int k = 0; k < 3; ++k) film.rgb.pixels[3 * p + k] = float(rgb[k]);
     });
 }
 
@@ -785,36 +828,83 @@ void RayRenderer::Impl::subpixelEdgePass(const Camera& view, Film& film,
     }
     if (std::find(band.begin(), band.end(), 1) == band.end()) return;
     const Camera fine = subdivided(view, s);
-    const int fine_width = fine.width;
-    const std::vector<std::uint8_t> fine_mask = subpixelMask(band, view.width, fine);
     ViewContext fine_ctx = begin(fine);
     fine_ctx.traced_cameras = kTracedCamerasInEdgeBand;
-    Film sub = centrePass(fine_ctx, &fine_mask);
-    fillOutsideMask(sub.depth, fine_mask, film.depth, s);
-    // A view pixel keeps at least n × n stratified rays: ⌈n / s⌉ per axis in each sub-pixel.
-    const int n = settings.edge_samples_per_axis;
-    stratifiedEdgePass(fine_ctx, sub, &fine_mask, (n + s - 1) / s);
-    // Each band pixel: the mean of its sub-pixels that hit something, in linear light.
-    for (int y = 0; y < view.height; ++y) {
-        for (int x = 0; x < view.width; ++x) {
-            const std::size_t p = std::size_t(y) * view.width + x;
-            if (!band[p]) continue;
+    const int ts = settings.tile_size;
+    const int tiles_x = (view.width + ts - 1) / ts, tiles_y = (view.height + ts - 1) / ts;
+    tbb::parallel_for(0, tiles_x * tiles_y, [&](int tile_index) {
+        throwIfInterrupted();
+        const int x0 = (tile_index % tiles_x) * ts, y0 = (tile_index / tiles_x) * ts;
+        subpixelTile(fine_ctx, s, x0, y0, std::min(x0 + ts, view.width),
+                     std::min(y0 + ts, view.height), band, film);
+    });
+}
+
+void RayRenderer::Impl::subpixelTile(const ViewContext& fine_ctx, int s, int x0, int y0, int x1,
+                                     int y1, const std::vector<std::uint8_t>& band,
+                                     Film& film) const {
+    const int width = film.width(), height = film.height();
+    const auto in_band = [&](int x, int y) { return band[std::size_t(y) * width + x] != 0; };
+    bool any = false;
+    for (int y = y0; y < y1 && !any; ++y) {
+        for (int x = x0; x < x1 && !any; ++x) any = in_band(x, y);
+    }
+    if (!any) return;
+    // The tile's sub-pixels and those of a one-pixel rim, whose depths decide the edges of the
+    // tile's own (as the whole view's would).
+    const int rx0 = std::max(0, x0 - 1), ry0 = std::max(0, y0 - 1);
+    const int rx1 = std::min(width, x1 + 1), ry1 = std::min(height, y1 + 1);
+    const int fx0 = rx0 * s, fy0 = ry0 * s, fw = (rx1 - rx0) * s, fh = (ry1 - ry0) * s;
+    Film sub(fw, fh);
+    if (has_flags) sub.flag = Image(fw, fh, 1);
+    thread_local TileCameras cams;
+    selectTileCameras(fine_ctx, fx0, fy0, fx0 + fw, fy0 + fh, cams);
+    TraceCounts counts;
+    // Centre rays of the band's sub-pixels; outside the band a sub-pixel takes its pixel's
+    // depth, so that the band's rim is no edge.
+    for (int j = 0; j < fh; ++j) {
+        for (int i = 0; i < fw; ++i) {
+            const int x = rx0 + i / s, y = ry0 + j / s;
+            const std::size_t q = std::size_t(j) * fw + i;
+            if (in_band(x, y)) {
+                (void)shadeCentre(fine_ctx, cams, counts, fx0 + i, fy0 + j, sub, q);
+            } else {
+                sub.holes[q] = 1;
+                sub.depth.pixels[q] = film.depth.at(x, y);
+            }
+        }
+    }
+    // A view pixel keeps at least n × n stratified rays: ⌈n / s⌉ per axis in each sub-pixel on an
+    // edge of the sub-pixels' depth.
+    const int n = (settings.edge_samples_per_axis + s - 1) / s;
+    const float threshold = settings.surfels.edge_threshold;
+    for (int y = y0; y < y1; ++y) {
+        for (int x = x0; x < x1; ++x) {
+            if (!in_band(x, y)) continue;
             double rgb[3] = {0, 0, 0}, flag = 0;
             int hits = 0;
-            for (int j = 0; j < s; ++j) {
-                for (int i = 0; i < s; ++i) {
-                    const std::size_t q = std::size_t(y * s + j) * fine_width + (x * s + i);
+            for (int j = (y - ry0) * s; j < (y - ry0 + 1) * s; ++j) {
+                for (int i = (x - rx0) * s; i < (x - rx0 + 1) * s; ++i) {
+                    const std::size_t q = std::size_t(j) * fw + i;
                     if (sub.holes[q]) continue;
-                    for (int k = 0; k < 3; ++k) rgb[k] += sub.rgb.pixels[3 * q + k];
+                    double colour[3];
+                    if (touchesDepthEdge(sub.depth, i, j, threshold) &&
+                        stratifiedColour(fine_ctx, cams, counts, fx0 + i, fy0 + j, n, colour)) {
+                        for (int k = 0; k < 3; ++k) rgb[k] += colour[k];
+                    } else {
+                        for (int k = 0; k < 3; ++k) rgb[k] += sub.rgb.pixels[3 * q + k];
+                    }
                     if (has_flags) flag += sub.flag.pixels[q];
                     ++hits;
                 }
             }
             if (hits == 0) continue;
+            const std::size_t p = std::size_t(y) * width + x;
             for (int k = 0; k < 3; ++k) film.rgb.pixels[3 * p + k] = float(rgb[k] / hits);
             if (has_flags) film.flag.pixels[p] = float(flag / hits);
         }
     }
+    addCounts(counts);
 }
 
 Film RayRenderer::Impl::render(const Camera& view, const std::vector<std::uint8_t>* mask) const {
@@ -826,10 +916,9 @@ Film RayRenderer::Impl::render(const Camera& view, const std::vector<std::uint8_
     // contributes its own first hit there: the blend then follows the cameras' average
     // silhouette, where the z-band would follow their union and grow the near surface. Depth
     // stays that of the centre ray, never a mix of two surfaces.
-    if (settings.edge_samples_per_axis <= 1) return film;
     if (settings.edge_subdivision > 1) {
         subpixelEdgePass(view, film, mask);
-    } else {
+    } else if (settings.edge_samples_per_axis > 1) {
         stratifiedEdgePass(ctx, film, mask, settings.edge_samples_per_axis);
     }
     return film;
@@ -879,10 +968,9 @@ std::size_t RayRenderer::traceOnly(const Camera& view) const {
     Film film(view.width, view.height);
     trace_centres(ctx, nullptr, film);
     const int n = impl.settings.edge_samples_per_axis;
-    if (n <= 1) return hit_count.load();
     const int s = impl.settings.edge_subdivision;
     if (s <= 1) {
-        trace_edges(ctx, film, nullptr, n);
+        if (n > 1) trace_edges(ctx, film, nullptr, n);
         return hit_count.load();
     }
     const std::vector<std::uint8_t> band = edgeBand(film.depth, film.holes, threshold);

@@ -24,14 +24,18 @@ struct RaySettings {
     SurfelSettings surfels;
     std::size_t max_memory_bytes = 0;  // scene budget; 0 = a share of the machine's memory
     int tile_size = 16;
-    // Colour of pixels on a depth edge of the view from n × n stratified rays (1: the centre
-    // ray only); depth always comes from the centre ray.
+    // Colour of pixels on a depth edge of the view from at least n × n stratified rays; depth
+    // always comes from the centre ray.
     int edge_samples_per_axis = 3;
-    // The edge band at s × s sub-pixels (RenderOptions::edge_subdivision).
+    // The edge band at s × s sub-pixels (RenderOptions::edge_subdivision); with n = s = 1 the
+    // centre rays alone.
     int edge_subdivision = 2;
     // Every active camera traced (RenderOptions::exact).
     bool exact = false;
 };
+
+// Conservative size of the surfel scenes of every view of a light field (before any is built).
+[[nodiscard]] std::size_t estimatedSceneBytes(const LightField& light_field);
 
 // The ray renderer's settings for pipeline options and a chosen radius.
 [[nodiscard]] RaySettings raySettingsOf(const RenderOptions& options, double radius);

@@ -11,9 +11,10 @@ namespace odibr {
 
 namespace {
 
-// Measured ≈ 63 B per surfel (classroom rig): 32 B of surfel buffers, 4 B of the pixel's map to
-// its surfel, the rest BVH.
+// Per surfel 32 B of surfel buffers and, measured, 22-30 B of BVH; per pixel of the image its
+// flags and its map to its surfel, 5 B, whether it has depth or not.
 constexpr std::size_t kBytesPerSurfelEstimate = 64;
+constexpr std::size_t kBytesPerPixel = 5;
 
 // "1.0 KiB", "68.0 KiB", "3.2 MiB", "1.50 GiB".
 std::string sizeText(std::size_t bytes) {
@@ -38,15 +39,19 @@ SceneCache::SceneCache(const LightField& light_field, const Vec3d& origin, Surfe
       m_settings(settings),
       m_budget(budget_bytes),
       m_scenes(light_field.views.size()),
-      m_valid_pixels(light_field.views.size()) {
+      m_estimates(light_field.views.size()) {
     for (std::size_t i = 0; i < light_field.views.size(); ++i) {
-        const View& v = light_field.views[i];
-        m_valid_pixels[i] = v.depth.pixelCount() - v.invalid_depth;
+        m_estimates[i] = estimatedSceneBytes(light_field.views[i]);
     }
 }
 
+std::size_t estimatedSceneBytes(const View& view) {
+    const std::size_t pixels = view.depth.pixelCount();
+    return (pixels - view.invalid_depth) * kBytesPerSurfelEstimate + pixels * kBytesPerPixel + 4096;
+}
+
 std::size_t SceneCache::estimateBytes(int camera) const {
-    return m_valid_pixels[camera] * kBytesPerSurfelEstimate + 4096;
+    return m_estimates[camera];
 }
 
 std::size_t SceneCache::bytesNeededLocked(const std::vector<int>& cameras) const {

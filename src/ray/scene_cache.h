@@ -15,6 +15,9 @@
 
 namespace odibr {
 
+// Conservative size of a view's surfel scene before it is built (surfels, per-pixel maps, BVH).
+[[nodiscard]] std::size_t estimatedSceneBytes(const View& view);
+
 class SceneCache {
   public:
     SceneCache(const LightField& light_field, const Vec3d& origin, SurfelSettings settings,
@@ -60,8 +63,8 @@ class SceneCache {
     std::size_t m_budget;
     EmbreeDevice m_device;
     std::vector<std::shared_ptr<const SurfelScene>> m_scenes;  // by camera, null when absent
-    std::vector<std::size_t> m_valid_pixels;
-    std::list<int> m_recent;  // most recently used first
+    std::vector<std::size_t> m_estimates;                      // estimatedSceneBytes per camera
+    std::list<int> m_recent;                                   // most recently used first
     Stats m_stats;
     mutable std::mutex m_mutex;
 };

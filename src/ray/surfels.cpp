@@ -87,8 +87,7 @@ class ViewGeometry {
         const float zn = depth(nx, ny);
         if (zn <= z || sameSurface(z, zn, threshold)) return false;
         if (!plane) return true;
-        const double denom = centreDirection(nx, ny).dot(*plane);
-        const double predicted = std::abs(denom) < 1e-12 ? 0.0 : offset / denom;
+        const double predicted = depthOnPlane(m_cam, nx, ny, *plane, offset);
         return !(predicted > 0 && sameSurface(zn, float(predicted), threshold));
     }
 
@@ -131,18 +130,22 @@ std::optional<std::array<Vec3d, 4>> footprintCorners(const Vec3d& centre, const 
     return points;
 }
 
-// The disc that covers the pixel's footprint: its farthest corner.
-double circumradius(const Vec3d& centre, const std::array<Vec3d, 4>& corners) {
+// The disc that covers the pixel's footprint: its farthest corner, and the margin of
+// discCoverMargin.
+double circumradius(const Vec3d& centre, const std::array<Vec3d, 4>& corners,
+                    const Vec3d& rebased) {
     double radius = 0;
     for (const Vec3d& c : corners) radius = std::max(radius, (c - centre).norm());
-    return radius;
+    return radius + discCoverMargin(radius, rebased.norm());
 }
 
-// Sets kSmoothBlock where all 4 × 4 pixels around a pixel have depth and no edge flag.
+// Sets kSmoothBlock where all 4 × 4 pixels around a pixel have depth and no edge flag. Rows
+// run in parallel: the edge flags are read from a copy, not from the bytes being written.
 void markSmoothBlocks(const ViewGeometry& geometry, int w, int h,
                       std::vector<std::uint8_t>& flags) {
+    const std::vector<std::uint8_t> edges = flags;
     const auto smooth = [&](int x, int y) {
-        return geometry.valid(x, y) && !(flags[std::size_t(y) * w + x] & kEdgePixel);
+        return geometry.valid(x, y) && !(edges[std::size_t(y) * w + x] & kEdgePixel);
     };
     tbb::parallel_for(1, h - 2, [&](int y) {
         for (int x = 1; x < w - 2; ++x) {
@@ -200,15 +203,18 @@ SurfelSet buildSurfels(const View& view, const Vec3d& origin, const SurfelSettin
             const Vec3d corners[4] = {
                 geometry.cornerDirection(x, y), geometry.cornerDirection(x + 1, y),
                 geometry.cornerDirection(x, y + 1), geometry.cornerDirection(x + 1, y + 1)};
+            const Vec3d rebased = R * p + C;
             const auto fronto = footprintCorners(p, facing, corners);
-            const double fronto_radius = fronto ? circumradius(p, *fronto) : 0.0;
+            const double fronto_radius = fronto ? circumradius(p, *fronto, rebased) : 0.0;
             const double cap = settings.max_stretch * fronto_radius;
             const auto footprint = footprintCorners(p, normal, corners);
-            double radius = footprint ? circumradius(p, *footprint) : cap;
+            double radius = footprint ? circumradius(p, *footprint, rebased) : cap;
             // The footprint is estimated from neighbours, and capped, except on a proven plane:
             // there it is exact, and a capped disc seen beyond the grazing cap would leave gaps
-            // between rows.
-            if (!(footprint && on_surface && geometry.planar(x, y))) radius = std::min(radius, cap);
+            // between rows. Beside a plane's horizon the footprint grows without bound (and with
+            // it the neighbourhood searched below): there the plane's own, larger cap binds.
+            const bool proven_plane = footprint && on_surface && geometry.planar(x, y);
+            radius = std::min(radius, proven_plane ? kMaxPlaneStretch * fronto_radius : cap);
             // A disc circumscribes its pixel's footprint and, where the footprint is long and
             // thin, reaches pixels on either side of it. It must never cover the ray of a pixel
             // across a depth edge, which would grow the near surface over the far one: toward
@@ -231,10 +237,9 @@ SurfelSet buildSurfels(const View& view, const Vec3d& origin, const SurfelSettin
                     // plane) cannot be covered by it.
                     if (s > 0) radius = std::min(radius, share * (ray * s - p).norm());
                 });
-            const Vec3d centre = R * p + C;
             const Vec3d n_world = R * normal;
             float* c = &set.centres[4 * std::size_t(slot)];
-            c[0] = float(centre.x()), c[1] = float(centre.y()), c[2] = float(centre.z());
+            c[0] = float(rebased.x()), c[1] = float(rebased.y()), c[2] = float(rebased.z());
             c[3] = float(radius);
             float* nn = &set.normals[4 * std::size_t(slot)];
             nn[0] = float(n_world.x()), nn[1] = float(n_world.y()), nn[2] = float(n_world.z());

@@ -3,14 +3,17 @@
 // unprojected pixel centre; the normal comes from neighbouring points on the same surface
 // (relative depth jump below a threshold, or collinear inverse depths: sameSurfaceAlong), else
 // the disc faces the camera; the radius is the distance from the centre to the farthest corner
-// of the pixel's footprint on the disc's plane, so that neighbours overlap without cracks,
-// capped at grazing angles except on a proven plane. Depth
+// of the pixel's footprint on the disc's plane (and a rounding margin), so that neighbours
+// overlap without cracks, capped at grazing angles (on a proven plane only beside its horizon,
+// where the footprint grows without bound). Depth
 // discontinuities are never bridged: each side keeps its own pixel-sized discs and the gap
 // between them stays a hole. No colour is stored: renderers sample the view's image.
 
+#include <cmath>
 #include <cstddef>
 #include <cstdint>
 #include <cstring>
+#include <limits>
 #include <vector>
 
 #include "odibr/geometry.h"
@@ -35,6 +38,19 @@ constexpr int kMaxDiscReach = 7;
 [[nodiscard]] inline double discReachPixels(std::uint8_t flags) {
     return 0.5 * ((flags >> kDiscReachShift) & 7);
 }
+
+// How much a disc outgrows its pixel's footprint (of circumradius `radius`, `distance` from the
+// rig centre). A ray through a pixel corner lies exactly as far from the discs around it as
+// their radius (on a flat wall, from all four); the margin outgrows the float rounding of the
+// disc's radius and centre and of the hit point, so that one of them meets the ray.
+[[nodiscard]] inline double discCoverMargin(double radius, double distance) {
+    return 1e-5 * radius + 4 * double(std::numeric_limits<float>::epsilon()) * distance;
+}
+
+// The largest disc on a proven plane, in camera-facing footprints: it bounds the neighbourhood
+// a disc is cut against (and so the cost of building) beside the plane's horizon, where only
+// the last few rows of pixels have longer footprints.
+constexpr double kMaxPlaneStretch = 32;
 
 constexpr std::uint32_t kNoSurfel = 0xFFFFFFFFu;
 
@@ -70,6 +86,17 @@ struct SurfelSet {
         return {normals[4 * i], normals[4 * i + 1], normals[4 * i + 2]};
     }
 };
+
+// The depth-map value a camera records at pixel (x, y) on the plane normal · p = offset (camera
+// frame), 0 where the pixel's ray runs parallel to the plane or meets it behind the camera:
+// whether a pixel lies on a disc's plane, where neighbouring depths of a slanted surface differ
+// by more than the same-surface rule allows.
+[[nodiscard]] inline double depthOnPlane(const Camera& cam, int x, int y, const Vec3d& normal,
+                                         double offset) {
+    const double denom = cam.directionCamera({x + 0.5, y + 0.5}).dot(normal);
+    const double predicted = std::abs(denom) < 1e-12 ? 0.0 : offset / denom;
+    return predicted > 0 ? predicted : 0.0;
+}
 
 // Builds the surfels of a view, with positions relative to `origin` (the rig centre) so that
 // float32 keeps sub-millimetre precision far from the world origin.

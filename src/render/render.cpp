@@ -170,8 +170,19 @@ std::unique_ptr<Renderer> makeRenderer(std::shared_ptr<const LightField> light_f
     if (!flagged) return plainRenderer(std::move(light_field), options, radius);
     auto geometric = std::make_shared<const LightField>(withFlags(*light_field, layers));
     auto parallax = std::make_shared<const LightField>(parallaxLightField(*light_field, layers));
-    return std::make_unique<LayeredRenderer>(plainRenderer(std::move(geometric), options, radius),
-                                             plainRenderer(std::move(parallax), options, radius));
+    // One budget for both layers' scenes, shared in proportion to what each would build.
+    const std::size_t budget =
+        options.max_memory_bytes ? options.max_memory_bytes : defaultMemoryBudget();
+    const double g = double(estimatedSceneBytes(*geometric));
+    const double p = double(estimatedSceneBytes(*parallax));
+    RenderOptions geometric_options = options, parallax_options = options;
+    geometric_options.max_memory_bytes =
+        std::max<std::size_t>(1, std::size_t(budget * g / (g + p)));
+    parallax_options.max_memory_bytes =
+        std::max<std::size_t>(1, budget - geometric_options.max_memory_bytes);
+    return std::make_unique<LayeredRenderer>(
+        plainRenderer(std::move(geometric), geometric_options, radius),
+        plainRenderer(std::move(parallax), parallax_options, radius));
 }
 
 std::unique_ptr<tbb::global_control> threadLimit(int threads) {
@@ -256,22 +267,28 @@ RenderReport renderViews(std::shared_ptr<const LightField> light_field,
     return report;
 }
 
-RenderReport renderToFolder(const FolderRender& request, const RenderOptions& options) {
-    validate(options);
-    // Everything that can fail on bad input happens before the output folder is touched.
-    if (fs::exists(request.out) && !fs::is_directory(request.out)) {
-        throw Error("", "out", request.out.string(), "exists and is not a folder");
+std::vector<Pose> posesOfFrames(const std::vector<Pose>& trace, FrameRange frames) {
+    if (trace.empty()) return {};
+    const std::size_t count = std::max<std::size_t>(frames.count, 1);
+    const std::size_t end = frames.start + count;
+    if (trace.size() < end) {
+        throw Error("", "poses", std::to_string(trace.size()) + " poses",
+                    "expected one per frame up to the last rendered one (frame " +
+                        std::to_string(end - 1) + ", line " + std::to_string(end) + ")");
     }
-    const auto limit = threadLimit(options.threads);
+    return {trace.begin() + long(frames.start), trace.begin() + long(end)};
+}
+
+namespace {
+
+// The frames of a folder render, each rendered and handed to `output` (made once the first
+// frame's inputs are known); the first frame's report and every frame's timing.
+RenderReport renderFrames(const FolderRender& request, const RenderOptions& options,
+                          std::unique_ptr<ViewOutput>& output, nlohmann::json& frame_reports) {
     const bool video = request.frames.count > 0;
     const std::size_t frames = video ? request.frames.count : 1;
-    if (!request.poses.empty() && request.poses.size() < frames) {
-        throw Error("", "poses", std::to_string(request.poses.size()) + " poses",
-                    "expected one per rendered frame (" + std::to_string(frames) + ")");
-    }
-    std::unique_ptr<ViewOutput> output;  // made once the first frame's inputs are known
+    const std::vector<Pose> poses = posesOfFrames(request.poses, request.frames);
     RenderReport first;
-    nlohmann::json frame_reports = nlohmann::json::array();
     for (std::size_t k = 0; k < frames; ++k) {
         const auto start = std::chrono::steady_clock::now();
         RenderReport report;
@@ -279,8 +296,8 @@ RenderReport renderToFolder(const FolderRender& request, const RenderOptions& op
             request.light_field, request.inputs, video ? request.frames.start + k : 0));
         if (options.fix_edges) report.edge_fix = fixDepthEdges(*light_field);
         std::vector<Camera> views = camerasOf(request.views);
-        if (!request.poses.empty()) {
-            for (Camera& view : views) view = cameraMovedBy(view, request.poses[k]);
+        if (!poses.empty()) {
+            for (Camera& view : views) view = cameraMovedBy(view, poses[k]);
         }
         if (!output) {
             output = std::make_unique<ViewOutput>(request.out, request.views,
@@ -293,8 +310,7 @@ RenderReport renderToFolder(const FolderRender& request, const RenderOptions& op
             if (request.disk_pattern) {
                 BlendSettings blend = options.blend;
                 blend.window.radius = report.radius.radius;
-                writeImageFile(request.out / (output->filmName(k, view.name) + "_disks.png"),
-                               diskPattern(view, inputs, blend.window), SampleType::Uint8);
+                output->writeDiskPattern(k, view, diskPattern(view, inputs, blend.window));
             }
             if (request.on_view) request.on_view(view_report);
         };
@@ -310,10 +326,38 @@ RenderReport renderToFolder(const FolderRender& request, const RenderOptions& op
         if (k == 0) first = report;
         if (video && request.on_frame) request.on_frame(k, seconds);
     }
-    output->commit();
+    return first;
+}
+
+}  // namespace
+
+RenderReport renderToFolder(const FolderRender& request, const RenderOptions& options) {
+    validate(options);
+    // Everything that can fail on bad input happens before the output folder is touched.
+    if (fs::exists(request.out) && !fs::is_directory(request.out)) {
+        throw Error("", "out", request.out.string(), "exists and is not a folder");
+    }
+    const auto limit = threadLimit(options.threads);
+    const bool folder_was_there = fs::exists(request.out);
+    std::unique_ptr<ViewOutput> output;
+    nlohmann::json frame_reports = nlohmann::json::array();
+    RenderReport first;
+    try {
+        first = renderFrames(request, options, output, frame_reports);
+        output->commit();
+    } catch (...) {
+        // A render that stops part-way (bad input in a later frame, an internal failure, an
+        // interruption) leaves nothing of itself: not the views finished so far, nor the folder
+        // it made.
+        if (output) output->discard();
+        std::error_code ignored;
+        if (!folder_was_there && fs::is_empty(request.out, ignored))
+            fs::remove(request.out, ignored);
+        throw;
+    }
     nlohmann::json json = reportObject(first);
     if (request.disk_pattern) json["debug"] = {"disk-pattern"};
-    if (video) json["frames"] = frame_reports;
+    if (request.frames.count > 0) json["frames"] = frame_reports;
     writeTextAtomically(request.out / "report.json", json.dump(1) + "\n");
     return first;
 }

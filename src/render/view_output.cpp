@@ -1,6 +1,9 @@
 #include "view_output.h"
 
+#include <map>
+
 #include "odibr/atomic_file.h"
+#include "odibr/error.h"
 #include "odibr/image_io.h"
 #include "odibr/lightfield.h"
 
@@ -18,7 +21,47 @@ std::string yuvOutputName(const Camera& view, const CameraEntry& like, bool colo
          ChromaFormat::Yuv420});
 }
 
+// The name of a view's frame without extension: <Name>, or <Name>_f0000 … for video.
+std::string frameName(const OutputLayout& layout, std::size_t frame, const std::string& view) {
+    return layout.frames > 0 ? view + frameFileName(kFilmFramePattern, frame) : view;
+}
+
+std::string diskPatternFile(const OutputLayout& layout, std::size_t frame,
+                            const std::string& view) {
+    return frameName(layout, frame, view) + "_disks.png";
+}
+
+// The files of one view, over all its frames.
+std::vector<std::string> filesOfView(const Camera& view, const OutputLayout& layout) {
+    std::vector<std::string> files;
+    const CameraEntry& like = layout.yuv_like;
+    if (layout.yuv) {
+        files = {yuvOutputName(view, like, true), yuvOutputName(view, like, false)};
+    }
+    const std::size_t frames = std::max<std::size_t>(layout.frames, 1);
+    for (std::size_t k = 0; k < frames; ++k) {
+        if (!layout.yuv) {
+            const FilmFiles film = filmFilesOf(frameName(layout, k, view.name));
+            files.insert(files.end(), {film.color, film.depth, film.holes});
+        }
+        if (layout.disk_pattern) files.push_back(diskPatternFile(layout, k, view.name));
+    }
+    return files;
+}
+
 }  // namespace
+
+void requireDistinctOutputFiles(const std::vector<CameraEntry>& views, const OutputLayout& layout) {
+    std::map<std::string, const std::string*> owner;
+    for (const CameraEntry& entry : views) {
+        for (const std::string& file : filesOfView(entry.camera, layout)) {
+            const auto [at, inserted] = owner.emplace(file, &entry.camera.name);
+            if (inserted) continue;
+            throw Error("", "views", "'" + *at->second + "' and '" + entry.camera.name + "'",
+                        "both views would write " + file + "; rename one");
+        }
+    }
+}
 
 CameraList outputCameraList(const std::vector<CameraEntry>& views, const OutputLayout& layout) {
     CameraList list;
@@ -50,6 +93,7 @@ OutputLayout outputLayoutOf(const FolderRender& request, const LightField& light
     OutputLayout layout;
     layout.frames = request.frames.count;
     layout.yuv = request.yuv_output;
+    layout.disk_pattern = request.disk_pattern;
     if (!light_field.views.empty()) layout.yuv_like = light_field.views.front().entry;
     layout.content_name = light_field.content_name;
     return layout;
@@ -65,18 +109,20 @@ ViewOutput::ViewOutput(fs::path out, std::vector<CameraEntry> views, OutputLayou
       m_layout(std::move(layout)),
       m_cameras_json(std::move(cameras_json)),
       m_colour(m_views.size()),
-      m_depth(m_views.size()) {}
+      m_depth(m_views.size()) {
+    requireDistinctOutputFiles(m_views, m_layout);
+}
 
 ViewOutput::~ViewOutput() = default;
 
-std::string ViewOutput::filmName(std::size_t frame, const std::string& view) const {
-    if (m_layout.yuv) return "";
-    return m_layout.frames > 0 ? view + frameFileName(kFilmFramePattern, frame) : view;
-}
-
 void ViewOutput::write(std::size_t frame, std::size_t index, const Camera& view, const Film& film) {
     if (!m_layout.yuv) {
-        writeFilm(m_out, filmName(frame, view.name), film);
+        const std::string name = frameName(m_layout, frame, view.name);
+        const FilmFiles files = filmFilesOf(name);
+        for (const std::string& file : {files.color, files.depth, files.holes}) {
+            m_written.push_back(m_out / file);
+        }
+        writeFilm(m_out, name, film);
         return;
     }
     const CameraEntry& like = m_layout.yuv_like;
@@ -91,7 +137,23 @@ void ViewOutput::write(std::size_t frame, std::size_t index, const Camera& view,
     const bool declared = view.depth_near > 0 && view.depth_far > view.depth_near;
     const Camera& range = declared ? view : like.camera;
     m_depth[index]->append(depthToYuv(film.depth, like.bit_depth_depth, ChromaFormat::Yuv420,
-                                      range.depth_near, range.depth_far));
+                                      range.depth_near, range.depth_far, true));
+}
+
+void ViewOutput::writeDiskPattern(std::size_t frame, const Camera& view, const Image& pattern) {
+    const fs::path file = m_out / diskPatternFile(m_layout, frame, view.name);
+    m_written.push_back(file);
+    writeImageFile(file, pattern, SampleType::Uint8);
+}
+
+void ViewOutput::discard() {
+    std::error_code ignored;
+    for (const fs::path& file : m_written) fs::remove(file, ignored);
+    m_written.clear();
+    // Uncommitted YUV files are temporaries, removed with their writers.
+    for (auto* files : {&m_colour, &m_depth}) {
+        for (auto& file : *files) file.reset();
+    }
 }
 
 void ViewOutput::commit() {

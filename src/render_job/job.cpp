@@ -110,14 +110,7 @@ PlannedRenderJob planRenderJob(const RenderJob& request, const RenderOptions& op
     job.views = folder.views;
     job.frames = folder.frames;
     job.tiles = request.tiles;
-    if (!folder.poses.empty()) {
-        if (folder.poses.size() < job.frameCount()) {
-            throw Error(
-                "", "poses", std::to_string(folder.poses.size()) + " poses",
-                "expected one per rendered frame (" + std::to_string(job.frameCount()) + ")");
-        }
-        job.poses.assign(folder.poses.begin(), folder.poses.begin() + long(job.frameCount()));
-    }
+    job.poses = posesOfFrames(folder.poses, folder.frames);
     for (const CameraEntry& view : job.views) {
         (void)tileRect(job.tiles, view.camera.width, view.camera.height, 0);
     }
@@ -127,10 +120,11 @@ PlannedRenderJob planRenderJob(const RenderJob& request, const RenderOptions& op
     job.layout.yuv = folder.yuv_output;
     if (!inputs.cameras.empty()) job.layout.yuv_like = inputs.cameras.front();
     job.layout.content_name = inputs.content_name;
+    requireDistinctOutputFiles(job.views, job.layout);
 
     json& d = job.definition;
     d["format"] = kRenderJob.format;
-    d["input"] = inputRecord(inputs);
+    d["input"] = inputRecord(inputs, folder.light_field);
     d["frames"] = {{"start", job.frames.start}, {"count", job.frames.count}};
     d["tiles"] = {job.tiles.rows, job.tiles.cols};
     d["poses"] = posesJson(job.poses);

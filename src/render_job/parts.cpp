@@ -111,7 +111,7 @@ Film readPart(const fs::path& file, int width, int height) {
 void removePartTemporaries(const fs::path& folder, const std::set<std::string>& parts) {
     std::error_code ignored;
     for (const auto& item : fs::directory_iterator(folder, ignored)) {
-        // .<part>.tmp-<pid>.exr
+        // .<part>.tmp-<host>-<pid>-<n>.exr (atomic_file.h)
         const std::string name = item.path().filename().string();
         const auto tmp = name.rfind(".tmp-");
         if (name.empty() || name[0] != '.' || tmp == std::string::npos) continue;

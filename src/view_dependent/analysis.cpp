@@ -4,6 +4,7 @@
 
 #include <algorithm>
 
+#include "odibr/depth_codec.h"
 #include "odibr/error.h"
 #include "odibr/interrupt.h"
 #include "odibr/view_dependent.h"
@@ -103,6 +104,9 @@ LightField parallaxLightField(const LightField& light_field,
         } else {
             view.depth = Image(view.depth.width, view.depth.height, 1);
         }
+        view.invalid_depth =
+            std::size_t(std::count_if(view.depth.pixels.begin(), view.depth.pixels.end(),
+                                      [](float z) { return !isValidDepth(z); }));
     }
     return out;
 }

@@ -25,15 +25,17 @@ std::int64_t fixed(double v) {
     return std::int64_t(std::llround(v * kFixedScale));
 }
 
+// Depth is summed relative to the pixel's nearest depth (a ratio within the z-band, at least
+// 1), so that the sum stays far from overflow whatever the depth.
 struct Accumulator {
     std::atomic<std::int64_t> w{0}, r{0}, g{0}, b{0}, z{0}, f{0};
 
-    void add(double weight, const float* rgb, float depth, float flag) {
+    void add(double weight, const float* rgb, float depth, float nearest, float flag) {
         w.fetch_add(fixed(weight), std::memory_order_relaxed);
         r.fetch_add(fixed(weight * std::min(rgb[0], kMaxColor)), std::memory_order_relaxed);
         g.fetch_add(fixed(weight * std::min(rgb[1], kMaxColor)), std::memory_order_relaxed);
         b.fetch_add(fixed(weight * std::min(rgb[2], kMaxColor)), std::memory_order_relaxed);
-        z.fetch_add(fixed(weight * depth), std::memory_order_relaxed);
+        z.fetch_add(fixed(weight * (double(depth) / double(nearest))), std::memory_order_relaxed);
         if (flag > 0) f.fetch_add(fixed(weight * flag), std::memory_order_relaxed);
     }
 };
@@ -73,6 +75,9 @@ class Splatter {
     template <typename Emit>
     void forEachTarget(const Vec2d& px, Emit&& emit) const {
         const int w = m_view.width, h = m_view.height;
+        // Points just in front of the view's image plane project arbitrarily far (beyond any
+        // int); nothing outside the image and its one-pixel rim is splatted.
+        if (!(px.x() > -1 && px.y() > -1 && px.x() < w + 1 && px.y() < h + 1)) return;
         const int nx = int(std::floor(px.x())), ny = int(std::floor(px.y()));
         const auto tent = [&](int x, int y) {
             return std::max(0.0, 1.0 - std::abs(px.x() - (x + 0.5))) *
@@ -195,9 +200,9 @@ Film ForwardWarper::render(const Camera& view) const {
         forEachSample(s, y, [&](const Vec2d& px, float z, double w, const float* rgb, float flag) {
             splatter.forEachTarget(px, [&](std::size_t p, int splat_class, double kernel) {
                 const std::size_t slot = 2 * p + splat_class;
-                if (withinZBand(z, asFloat(front[slot].load(std::memory_order_relaxed)),
-                                m_blend.zband)) {
-                    accumulators[slot].add(w * kernel, rgb, z, flag);
+                const float nearest = asFloat(front[slot].load(std::memory_order_relaxed));
+                if (withinZBand(z, nearest, m_blend.zband)) {
+                    accumulators[slot].add(w * kernel, rgb, z, nearest, flag);
                 }
             });
         });
@@ -208,8 +213,10 @@ Film ForwardWarper::render(const Camera& view) const {
                                        [](const SourceCamera& c) { return !c.view->flag.empty(); });
     if (has_flags) film.flag = Image(view.width, view.height, 1);
     tbb::parallel_for(std::size_t(0), pixel_count, [&](std::size_t p) {
-        const Accumulator* acc = &accumulators[2 * p];
-        if (acc->w.load() == 0) ++acc;  // no nearest splat kept: the neighbours fill in
+        std::size_t slot = 2 * p;
+        // No nearest splat kept: the neighbours fill in.
+        if (accumulators[slot].w.load() == 0) ++slot;
+        const Accumulator* acc = &accumulators[slot];
         const std::int64_t w = acc->w.load();
         if (w == 0) {
             film.holes[p] = 1;
@@ -219,7 +226,7 @@ Film ForwardWarper::render(const Camera& view) const {
         film.rgb.pixels[3 * p + 0] = float(double(acc->r.load()) * inv);
         film.rgb.pixels[3 * p + 1] = float(double(acc->g.load()) * inv);
         film.rgb.pixels[3 * p + 2] = float(double(acc->b.load()) * inv);
-        film.depth.pixels[p] = float(double(acc->z.load()) * inv);
+        film.depth.pixels[p] = float(double(acc->z.load()) * inv * asFloat(front[slot].load()));
         film.weight.pixels[p] = float(double(w) / kFixedScale);
         if (has_flags) film.flag.pixels[p] = float(double(acc->f.load()) * inv);
     });

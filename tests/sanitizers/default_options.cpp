@@ -1,7 +1,7 @@
-// Sanitizer options of the ODIBR_SANITIZE build, linked into odibr and odibr_tests: the
-// runtimes read these hooks at start-up, so that every run (ctest, a test's own odibr
-// processes, a run by hand) checks the same way without environment variables. Variables a
-// user sets still come on top.
+// Sanitizer options of the ODIBR_SANITIZE and ODIBR_TSAN builds, linked into odibr and
+// odibr_tests: the runtimes read these hooks at start-up, so that every run (ctest, a test's own
+// odibr processes, a run by hand) checks the same way without environment variables. Variables
+// a user sets still come on top.
 
 extern "C" {
 
@@ -13,6 +13,11 @@ const char* __asan_default_options() {
 // Undefined behaviour stops the program with a stack, so that it fails the test it is in.
 const char* __ubsan_default_options() {
     return "print_stacktrace=1:halt_on_error=1";
+}
+
+// ThreadSanitizer (make test-tsan): a data race fails the test it is in.
+const char* __tsan_default_options() {
+    return "halt_on_error=1:second_deadlock_stack=1";
 }
 
 const char* __lsan_default_options() {

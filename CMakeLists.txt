@@ -93,7 +93,7 @@ if(ODIBR_SANITIZER_FLAGS)
   # libraries only.
   set(ODIBR_SANITIZER_OPTIONS ${CMAKE_SOURCE_DIR}/tests/sanitizers/default_options.cpp)
   set_source_files_properties(${ODIBR_SANITIZER_OPTIONS} PROPERTIES COMPILE_DEFINITIONS
-    ODIBR_LSAN_SUPPRESSIONS="${CMAKE_SOURCE_DIR}/tests/sanitizers/lsan.supp")
+    "ODIBR_LSAN_SUPPRESSIONS=\"${CMAKE_SOURCE_DIR}/tests/sanitizers/lsan.supp\";ODIBR_TSAN_SUPPRESSIONS=\"${CMAKE_SOURCE_DIR}/tests/sanitizers/tsan.supp\"")
   target_sources(odibr PRIVATE ${ODIBR_SANITIZER_OPTIONS})
 endif()
 target_compile_options(odibr PRIVATE ${ODIBR_WARNINGS})

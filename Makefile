@@ -24,6 +24,8 @@ ASAN_EXCLUDE ?= MpiRanks
 # parallel over tiles, rows and pixels (surfels, both renderers, the gather, the scene cache,
 # the view-dependent analysis, determinism).
 TSAN_TESTS ?= Surfels|RayRenderer|Renderers|ForwardWarper|Gather|SceneCache|Determinism|HardCases/BothRenderers|ViewDependent
+# Left out of it: the largest scenes (42 inputs of 256²), which run the same code for minutes.
+TSAN_EXCLUDE ?= ThinStructures|Classroom
 
 .PHONY: all deps configure build test test-asan test-tsan fuzz demo demo-video bench bench-results format clean
 
@@ -48,11 +50,14 @@ test-asan: deps
 	@cmake --build $(ASAN_BUILD) -j $(JOBS)
 	@ctest --test-dir $(ASAN_BUILD) --output-on-failure -j $(JOBS) -E '$(ASAN_EXCLUDE)'
 
+# Against oneTBB built with ThreadSanitizer too (scripts/tsan-tbb.sh says why).
 test-tsan: deps
+	@./scripts/tsan-tbb.sh $(CURDIR)/$(TSAN_BUILD)/tbb
 	@cmake -S . -B $(TSAN_BUILD) -G Ninja -DCMAKE_BUILD_TYPE=RelWithDebInfo -DODIBR_TSAN=ON \
-	  -DODIBR_BUILD_BENCH=OFF > /dev/null
+	  -DODIBR_BUILD_BENCH=OFF -DCMAKE_PREFIX_PATH=$(CURDIR)/$(TSAN_BUILD)/tbb > /dev/null
 	@cmake --build $(TSAN_BUILD) -j $(JOBS) --target odibr odibr_tests
-	@ctest --test-dir $(TSAN_BUILD) --output-on-failure -j $(JOBS) -R '$(TSAN_TESTS)'
+	@ctest --test-dir $(TSAN_BUILD) --output-on-failure -j $(JOBS) -R '$(TSAN_TESTS)' \
+	  -E '$(TSAN_EXCLUDE)'
 
 fuzz:
 	@./scripts/install-deps.sh fuzz

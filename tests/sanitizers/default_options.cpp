@@ -17,7 +17,7 @@ const char* __ubsan_default_options() {
 
 // ThreadSanitizer (make test-tsan): a data race fails the test it is in.
 const char* __tsan_default_options() {
-    return "halt_on_error=1:second_deadlock_stack=1";
+    return "halt_on_error=1:second_deadlock_stack=1:suppressions=" ODIBR_TSAN_SUPPRESSIONS;
 }
 
 const char* __lsan_default_options() {

@@ -176,11 +176,12 @@ TEST(ForwardWarper, PointsJustInFrontOfTheViewsImagePlaneAreSkipped) {
     view.R_wc.col(0) = -in.R_wc.col(2);
     view.C = in.toWorld(on_wall + Vec3d(-1e-12, 0.01, -0.1));
     BlendSettings blend;
-    blend.window.radius = 1.0;  // wide enough for the lines through the wall's points
+    blend.window.radius = 30.0;  // wide: the lines through the wall meet the disk plane far out
     const auto shared = std::make_shared<const LightField>(lf);
     for (const Rounding rounding : {Rounding::Nearest, Rounding::Four, Rounding::Hybrid}) {
         const Film film = ForwardWarper(shared, blend, rounding).render(view);
         EXPECT_TRUE(filmIsSane(film)) << roundingName(rounding);
+        EXPECT_LT(film.holeFraction(), 1.0) << "the farther columns land in the view";
     }
 }
 

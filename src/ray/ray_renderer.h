@@ -55,8 +55,9 @@ class RayRenderer final : public Renderer {
     [[nodiscard]] RenderStats stats() const override;
     [[nodiscard]] const BlendSettings& blend() const override;
 
-    // The first-hit queries of render() alone (no colour, no blending), for benchmarks;
-    // returns the number of hits.
+    // render()'s visibility alone, for benchmarks: the same first-hit queries and gathered hits
+    // (the depth edges found from the hits' window-weighted depth), no colour; returns the
+    // number of hits kept.
     [[nodiscard]] std::size_t traceOnly(const Camera& view) const;
     // Bytes of the surfel scenes a view needs (estimated for scenes not built yet).
     [[nodiscard]] std::size_t sceneBytesFor(const Camera& view) const;

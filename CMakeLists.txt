@@ -97,6 +97,7 @@ if(ODIBR_SANITIZER_FLAGS)
   target_sources(odibr PRIVATE ${ODIBR_SANITIZER_OPTIONS})
 endif()
 target_compile_options(odibr PRIVATE ${ODIBR_WARNINGS})
+target_compile_definitions(odibr PRIVATE ODIBR_VERSION="${PROJECT_VERSION}")
 target_link_libraries(odibr PRIVATE odibr_lib odibr_cli_options CLI11::CLI11
                                     nlohmann_json::nlohmann_json)
 # The binary lives at build/odibr whatever the generator.

@@ -66,10 +66,15 @@ fuzz:
 	@cmake --build $(FUZZ_BUILD) -j $(JOBS) --target odibr_fuzz_targets
 	@./fuzz/run.sh $(FUZZ_BUILD) $(FUZZ_SECONDS)
 
-demo: build
+# The demo needs the odibr binary alone, not the tests, benchmarks or Python module.
+demo: configure
+	@echo "odibr: building the odibr binary ($(BUILD)/odibr; make test builds the rest)"
+	@cmake --build $(BUILD) -j $(JOBS) --target odibr
 	@./scripts/demo.sh $(BUILD)
 
-demo-video: build
+demo-video: configure
+	@echo "odibr: building the odibr binary ($(BUILD)/odibr; make test builds the rest)"
+	@cmake --build $(BUILD) -j $(JOBS) --target odibr
 	@./scripts/demo_video.sh $(BUILD)
 
 bench: configure

@@ -497,7 +497,8 @@ void bindRenderer(py::module_& m) {
              py::arg("falloff") = "gaussian", py::arg("radius") = py::none(),
              py::arg("zband") = kDefaultZBand, py::arg("edge_samples") = 3,
              py::arg("edge_subdivision") = 2, py::arg("exact") = false,
-             py::arg("rounding") = "hybrid", py::arg("inpaint") = "none",
+             py::arg("rounding") = "hybrid",
+             py::arg("inpaint") = inpaintName(RenderOptions{}.inpaint),
              py::arg("fix_edges") = false, py::arg("threads") = 0,
              py::arg("max_memory") = py::none(), py::arg("views") = std::vector<CameraEntry>{})
         .def(

@@ -69,7 +69,7 @@ TEST(RenderOptions, DiskPatternUsesTheRenderedRadius) {
         "render " + renderCommand(out, "--only A_front --radius 0.1 --debug disk-pattern"));
     ASSERT_EQ(run.exit_code, 0) << run.err;
     const nlohmann::json report = nlohmann::json::parse(test::readText(out / "report.json"));
-    EXPECT_EQ(report["inpaint"], "none");
+    EXPECT_EQ(report["inpaint"], "depth");
     EXPECT_EQ(report["fix_edges"], false);
     const Image disks = readImageFile(out / "A_front_disks.png").image;
     const std::vector<std::uint8_t> holes = holeMask(out / "A_front_holes.png");

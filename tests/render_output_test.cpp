@@ -149,8 +149,9 @@ TEST(RenderOutput, FarPlaneDepthStaysValidInYuvAndConvertedFiles) {
         ASSERT_EQ(r.exit_code, 0) << r.err;
         EXPECT_EQ(loadLightField(out).views.front().invalid_depth, 1u) << to;
     }
-    const std::string render =
-        "render " + lf.string() + " --views " + (lf / "cameras.json").string() + " --out ";
+    // Holes kept (not filled), so that they are the only pixels without depth.
+    const std::string render = "render " + lf.string() + " --views " +
+                               (lf / "cameras.json").string() + " --inpaint none --out ";
     const auto png = runOdibr(render + (dir / "png").string());
     const auto yuv = runOdibr(render + (dir / "yuv").string() + " --out-format yuv");
     ASSERT_EQ(png.exit_code, 0) << png.err;

@@ -82,7 +82,8 @@ struct RenderOptions {
     bool exact = false;
     // Forward warper only.
     Rounding rounding = Rounding::Hybrid;
-    Inpaint inpaint = Inpaint::None;
+    // Holes filled from the background side (their mask still says where); None keeps them.
+    Inpaint inpaint = Inpaint::Depth;
     bool fix_edges = false;  // recolour input pixels across depth edges first (the pipeline's)
     std::size_t max_memory_bytes = 0;  // surfel-scene budget; 0 = defaultMemoryBudget()
     int threads = 0;                   // worker threads; 0 = all cores

@@ -120,11 +120,12 @@ def test_render_without_views_chooses_the_radius_per_camera(light_field, gt_came
 def test_inputs_and_inpainting(gt_cameras):
     two = odibr.load_light_field(SAMPLE, inputs=["v005", "v001"])
     assert [c.name for c in two.cameras] == ["v001", "v005"]
-    plain = odibr.Renderer(two, method="warp", views=gt_cameras, threads=1)
-    filled = odibr.Renderer(two, method="warp", views=gt_cameras, inpaint="depth")
+    plain = odibr.Renderer(two, method="warp", views=gt_cameras, threads=1, inpaint="none")
+    filled = odibr.Renderer(two, method="warp", views=gt_cameras)
     _, depth, holes = plain.render(gt_cameras[0])
     _, filled_depth, filled_holes = filled.render(gt_cameras[0])
-    # Fewer inputs leave holes; inpainting fills them and keeps the renderer's mask.
+    # Fewer inputs leave holes; inpainting (the default) fills them and keeps the renderer's
+    # mask.
     assert holes.any() and not (depth[holes] > 0).any()
     assert np.array_equal(filled_holes, holes) and (filled_depth > 0).all()
     assert np.array_equal(filled_depth[~holes], depth[~holes])

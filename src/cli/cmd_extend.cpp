@@ -15,13 +15,17 @@ namespace odibr::cli {
 
 namespace {
 
+// The command line's rendering defaults are the library's (RenderOptions).
+const RenderOptions kDefaults;
+
 struct ExtendArgs {
     std::string light_field, out, volume, lattice = "bcc", projection = "erp", res = "2048x1024";
-    std::string shard, radius = "auto", falloff = "gaussian";
+    std::string shard, radius = "auto", falloff = falloffName(kDefaults.blend.window.falloff);
     double max_dist = 0, fov = 90;
-    float zband = kDefaultZBand;
-    int k = 1, edge_samples = 3, edge_subdivision = 2, threads = 0;
-    bool exact = false;
+    float zband = kDefaults.blend.zband;
+    int k = 1, edge_samples = kDefaults.edge_samples_per_axis;
+    int edge_subdivision = kDefaults.edge_subdivision, threads = kDefaults.threads;
+    bool exact = kDefaults.exact;
     std::vector<double> centre, depth_range;
     bool merge = false, quiet = false;
 };

@@ -18,19 +18,25 @@ namespace fs = std::filesystem;
 
 namespace {
 
+// The command line's defaults are the library's (RenderOptions).
+const RenderOptions kDefaults;
+
 struct RenderArgs {
     std::string light_field, views, out;
-    std::string method = "ray", falloff = "gaussian", radius = "auto", rounding = "hybrid";
-    float zband = kDefaultZBand;
+    std::string method = methodName(kDefaults.method);
+    std::string falloff = falloffName(kDefaults.blend.window.falloff), radius = "auto";
+    std::string rounding = roundingName(kDefaults.rounding);
+    float zband = kDefaults.blend.zband;
     std::string inputs, only;
-    int threads = 0;
+    int threads = kDefaults.threads;
     std::string max_memory;
-    int edge_samples = 3, edge_subdivision = 2;
-    std::string inpaint = "none", debug, frames, out_format = "png", poses;
-    bool fix_edges = false;
+    int edge_samples = kDefaults.edge_samples_per_axis;
+    int edge_subdivision = kDefaults.edge_subdivision;
+    std::string inpaint = inpaintName(kDefaults.inpaint), debug, frames, out_format = "png", poses;
+    bool fix_edges = kDefaults.fix_edges;
     bool cubemap = false;
-    bool exact = false;
-    std::string view_dependent = "auto", layers;
+    bool exact = kDefaults.exact;
+    std::string view_dependent = viewDependentName(kDefaults.view_dependent), layers;
     std::string shard, tiles;
     bool merge = false;
 };
@@ -202,8 +208,9 @@ Subcommand addRender(CLI::App& app) {
                   "others' hits from their depth maps where the strongest agree (the reference)");
     sub->add_option("--max-memory", args->max_memory,
                     "Budget for surfel scenes, e.g. 8G (default: half the machine's memory)");
-    sub->add_option("--inpaint", args->inpaint,
-                    "Fill holes: none | depth (push-pull from the background side)")
+    sub->add_option(
+           "--inpaint", args->inpaint,
+           "Fill holes: depth (push-pull from the background side; the mask keeps them) | none")
         ->capture_default_str();
     sub->add_flag("--fix-edges", args->fix_edges,
                   "Recolour input pixels whose colour belongs across a depth edge");

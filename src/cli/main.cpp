@@ -6,6 +6,7 @@
 #include <malloc.h>
 #endif
 
+#include <algorithm>
 #include <iostream>
 #include <limits>
 #include <string>
@@ -44,17 +45,37 @@ void keepFreedMemoryForReuse() {
 #endif
 }
 
+// "info, render, …": the subcommands' names, for a user who named a wrong one.
+std::string namesOf(const std::vector<odibr::cli::Subcommand>& subcommands) {
+    std::string names;
+    for (const auto& sub : subcommands) names += (names.empty() ? "" : ", ") + sub.app->get_name();
+    return names;
+}
+
 }  // namespace
 
 int main(int argc, char** argv) {
     keepFreedMemoryForReuse();
-    CLI::App app{"odibr: offline depth-image-based rendering of light fields"};
+    CLI::App app{"odibr: offline depth-image-based rendering of light fields", "odibr"};
     app.require_subcommand(1);
+    app.set_version_flag("--version", std::string("odibr ") + ODIBR_VERSION);
     const std::vector<odibr::cli::Subcommand> subcommands = {
         odibr::cli::addInfo(app),     odibr::cli::addRender(app), odibr::cli::addEval(app),
         odibr::cli::addRig(app),      odibr::cli::addSynth(app),  odibr::cli::addLattice(app),
         odibr::cli::addCoverage(app), odibr::cli::addExtend(app), odibr::cli::addPlay(app),
         odibr::cli::addAnalyze(app),  odibr::cli::addConvert(app)};
+    if (argc < 2) {
+        std::cerr << app.help() << "\n";
+        return 2;
+    }
+    const std::string first = argv[1];
+    const bool known = std::any_of(subcommands.begin(), subcommands.end(),
+                                   [&](const auto& sub) { return sub.app->get_name() == first; });
+    if (!first.empty() && first[0] != '-' && !known) {
+        std::cerr << "odibr: error: unknown subcommand '" << oneLine(first) << "'; expected one of "
+                  << namesOf(subcommands) << " (odibr --help)\n";
+        return 2;
+    }
     try {
         app.parse(argc, argv);
     } catch (const CLI::ParseError& e) {

@@ -94,6 +94,8 @@ std::string flagOf(const std::string& field) {
         {"max_memory_bytes", "--max-memory"},
         {"out", "--out"},
         {"k", "--k"},
+        {"max_dist", "--max-dist"},
+        {"center", "--center"},
         {"tiles", "--tiles"},
         {"disk_pattern", "--debug disk-pattern"},
     };

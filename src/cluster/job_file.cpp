@@ -117,7 +117,7 @@ void claimJobFile(const fs::path& file, const json& definition, const JobKind& k
     const std::string value = stored.contains(pointer) ? shortDump(stored.at(pointer)) : "";
     throw Error(file.string(), key, value,
                 std::string("the folder holds a different ") + kind.name +
-                    "; use another --out, or the job's own settings");
+                    "; use another output folder, or the job's own settings");
 }
 
 json readJobFile(const fs::path& file, const JobKind& kind) {

@@ -39,7 +39,7 @@ std::set<std::string> readManifest(const fs::path& file, const std::string& fing
     const std::string job = root.value("job", "");
     if (job != fingerprint) {
         throw Error(file.string(), "job", job,
-                    "progress of a different extension job; use another --out");
+                    "progress of a different extension job; use another output folder");
     }
     std::set<std::string> done;
     for (const json& name : root.at("done")) {

@@ -454,7 +454,9 @@ std::string cameraListText(const CameraList& list) {
             c["DepthQuantization"] = "Linear";
         if (!entry.color_file.empty()) c["NameColor"] = entry.color_file;
         if (!entry.depth_file.empty()) c["NameDepth"] = entry.depth_file;
-        if (entry.depth_chroma != ChromaFormat::Yuv420) c["DepthColorSpace"] = "YUV400";
+        // RVS and TMIV require both, for image files too.
+        c["ColorSpace"] = "YUV420";
+        c["DepthColorSpace"] = entry.depth_chroma == ChromaFormat::Yuv400 ? "YUV400" : "YUV420";
         if (entry.yuv.matrix != YuvMatrix::Bt709) c["YuvMatrix"] = "BT601";
         if (entry.yuv.range != YuvRange::Limited) c["YuvRange"] = "Full";
         cameras.push_back(std::move(c));

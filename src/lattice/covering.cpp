@@ -40,7 +40,10 @@ void forEachPointInBox(const PeriodicSet& set, const Vec3d& origin, const Vec3d&
     if (set.dims == 2) first.z() = last.z() = 0;
     const double cells = (last - first + 1).prod();
     if (!(cells * double(set.motif.size()) <= 64.0 * double(kMaxCoveringPoints))) {
-        throw Error("", "--max-dist", "", "too many cameras for this volume; raise max_dist");
+        throw Error("", "max_dist", "",
+                    "about " + std::to_string(std::llround(cells * double(set.motif.size()))) +
+                        " cameras for this volume, more than the " +
+                        std::to_string(kMaxCoveringPoints) + " a covering may hold; raise it");
     }
     const Eigen::Vector3i a = first.cast<int>(), b = last.cast<int>();
     for (int z = a.z(); z <= b.z(); ++z) {
@@ -73,9 +76,9 @@ std::vector<Vec3d> pointsNear(const Volume& volume, const PeriodicSet& set, cons
                       [&](const Vec3d& p) {
                           if (volume.distance(p) <= keep) points.push_back(p);
                           if (points.size() > kMaxCoveringPoints) {
-                              throw Error("", "--max-dist", "",
+                              throw Error("", "max_dist", "",
                                           "more than " + std::to_string(kMaxCoveringPoints) +
-                                              " cameras for this volume; raise max_dist");
+                                              " cameras for this volume; raise it");
                           }
                       });
     return points;
@@ -206,9 +209,9 @@ std::vector<Vec3d> layeredPoints(const Volume& volume, const Arrangement& arrang
                 p[axis] += z;
                 points.push_back(p);
                 if (points.size() > kMaxCoveringPoints) {
-                    throw Error("", "--max-dist", "",
+                    throw Error("", "max_dist", "",
                                 "more than " + std::to_string(kMaxCoveringPoints) +
-                                    " cameras for this volume; raise max_dist");
+                                    " cameras for this volume; raise it");
                 }
             });
         }
@@ -288,10 +291,10 @@ const char* latticeName(LatticeType type) {
 
 Covering coverVolume(const Volume& volume, const CoveringSpec& spec) {
     if (!(spec.max_dist > 0) || !std::isfinite(spec.max_dist)) {
-        throw Error("", "--max-dist", std::to_string(spec.max_dist), "expected a positive length");
+        throw Error("", "max_dist", std::to_string(spec.max_dist), "expected a positive length");
     }
     if (spec.k < 1 || spec.k > kMaxCoverage) {
-        throw Error("", "--k", std::to_string(spec.k),
+        throw Error("", "k", std::to_string(spec.k),
                     "expected 1 to " + std::to_string(kMaxCoverage) + " cameras");
     }
     Covering covering = spec.lattice == LatticeType::Hex2d ? coverWithLayers(volume, spec)

@@ -71,7 +71,7 @@ Volume parseVolume(const std::string& text, const Vec3d& centre, const std::stri
     }
     for (int i = 0; i < 3; ++i) {
         if (!std::isfinite(centre[i]))
-            throw Error("", "--center", numberText(centre[i]), "not finite");
+            throw Error("", "center", numberText(centre[i]), "not finite");
     }
     Volume volume;
     volume.centre = centre;

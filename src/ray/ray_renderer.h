@@ -19,19 +19,19 @@
 
 namespace odibr {
 
+// The pipeline's options (RenderOptions) as the ray renderer takes them, with their defaults.
 struct RaySettings {
     BlendSettings blend;
     SurfelSettings surfels;
     std::size_t max_memory_bytes = 0;  // scene budget; 0 = a share of the machine's memory
-    int tile_size = 16;
+    int tile_size = RenderOptions{}.tile_size;
     // Colour of pixels on a depth edge of the view from at least n × n stratified rays; depth
     // always comes from the centre ray.
-    int edge_samples_per_axis = 3;
-    // The edge band at s × s sub-pixels (RenderOptions::edge_subdivision); with n = s = 1 the
-    // centre rays alone.
-    int edge_subdivision = 2;
-    // Every active camera traced (RenderOptions::exact).
-    bool exact = false;
+    int edge_samples_per_axis = RenderOptions{}.edge_samples_per_axis;
+    // The edge band at s × s sub-pixels; with n = s = 1 the centre rays alone.
+    int edge_subdivision = RenderOptions{}.edge_subdivision;
+    // Every active camera traced.
+    bool exact = RenderOptions{}.exact;
 };
 
 // Conservative size of the surfel scenes of every view of a light field (before any is built).

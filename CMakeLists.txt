@@ -142,22 +142,6 @@ set(CPACK_DEBIAN_PACKAGE_GENERATE_SHLIBS ON)
 set(CPACK_DEBIAN_PACKAGE_RECOMMENDS libeigen3-dev)
 include(CPack)
 
-if(ODIBR_BUILD_TESTS AND NOT ODIBR_SANITIZER_FLAGS)
-  # Installs this build into a scratch prefix, then builds and runs tests/package/consumer
-  # against it. Left out of sanitized builds: the consumer would need the sanitizer runtime.
-  enable_testing()
-  add_test(NAME Package.ConsumerBuildsAgainstInstalledTree
-    COMMAND ${CMAKE_COMMAND}
-      -DBUILD_DIR=${CMAKE_BINARY_DIR}
-      -DCONFIG=$<CONFIG>
-      -DWORK_DIR=${CMAKE_BINARY_DIR}/package-test
-      -DSOURCE_DIR=${PROJECT_SOURCE_DIR}
-      -DGENERATOR=${CMAKE_GENERATOR}
-      -DCXX_COMPILER=${CMAKE_CXX_COMPILER}
-      -P ${PROJECT_SOURCE_DIR}/tests/package/consumer_test.cmake)
-  set_tests_properties(Package.ConsumerBuildsAgainstInstalledTree PROPERTIES
-    TIMEOUT 300 LABELS package)
-endif()
 
 if(ODIBR_BUILD_TESTS)
   enable_testing()
@@ -253,6 +237,13 @@ elseif(ODIBR_BUILD_PYTHON)
       OUTPUT_NAME odibr
       CXX_VISIBILITY_PRESET hidden
       LIBRARY_OUTPUT_DIRECTORY ${CMAKE_BINARY_DIR}/python)
+    # Installed (and packaged) where Debian's python3 finds it.
+    set(ODIBR_PYTHON_INSTALL_DIR lib/python3/dist-packages CACHE STRING
+        "Where cmake --install puts the odibr Python module, relative to the prefix")
+    file(RELATIVE_PATH ODIBR_PYTHON_TO_LIB /${ODIBR_PYTHON_INSTALL_DIR} /${CMAKE_INSTALL_LIBDIR})
+    set_target_properties(odibr_python PROPERTIES INSTALL_RPATH "$ORIGIN/${ODIBR_PYTHON_TO_LIB}")
+    install(TARGETS odibr_python LIBRARY DESTINATION ${ODIBR_PYTHON_INSTALL_DIR})
+    set(ODIBR_PYTHON_INSTALLED ${Python_EXECUTABLE})
     if(ODIBR_BUILD_TESTS)
       execute_process(COMMAND ${Python_EXECUTABLE} -c "import numpy, pytest"
                       RESULT_VARIABLE ODIBR_PYTHON_TEST_DEPS OUTPUT_QUIET ERROR_QUIET)
@@ -268,4 +259,24 @@ elseif(ODIBR_BUILD_PYTHON)
       endif()
     endif()
   endif()
+endif()
+
+if(ODIBR_BUILD_TESTS AND NOT ODIBR_SANITIZER_FLAGS)
+  # Installs this build into a scratch prefix, then builds and runs tests/package/consumer
+  # against it and imports the installed Python module from it. Left out of sanitized builds:
+  # the consumer would need the sanitizer runtime.
+  enable_testing()
+  add_test(NAME Package.ConsumerBuildsAgainstInstalledTree
+    COMMAND ${CMAKE_COMMAND}
+      -DBUILD_DIR=${CMAKE_BINARY_DIR}
+      -DCONFIG=$<CONFIG>
+      -DWORK_DIR=${CMAKE_BINARY_DIR}/package-test
+      -DSOURCE_DIR=${PROJECT_SOURCE_DIR}
+      -DGENERATOR=${CMAKE_GENERATOR}
+      -DCXX_COMPILER=${CMAKE_CXX_COMPILER}
+      -DPYTHON=${ODIBR_PYTHON_INSTALLED}
+      -DPYTHON_DIR=${ODIBR_PYTHON_INSTALL_DIR}
+      -P ${PROJECT_SOURCE_DIR}/tests/package/consumer_test.cmake)
+  set_tests_properties(Package.ConsumerBuildsAgainstInstalledTree PROPERTIES
+    TIMEOUT 300 LABELS package)
 endif()

@@ -1,8 +1,10 @@
 # Installs the build tree BUILD_DIR into a scratch prefix under WORK_DIR, checks that only the
 # public headers were installed, then configures, builds and runs tests/package/consumer
 # against that prefix with the same generator and compiler.
+# With PYTHON (the interpreter the module was built for) and PYTHON_DIR (where it installs,
+# relative to the prefix), it then imports the installed module from the prefix alone.
 #   cmake -DBUILD_DIR=... -DCONFIG=... -DWORK_DIR=... -DSOURCE_DIR=... -DGENERATOR=...
-#         -DCXX_COMPILER=... -P consumer_test.cmake
+#         -DCXX_COMPILER=... [-DPYTHON=... -DPYTHON_DIR=...] -P consumer_test.cmake
 foreach(var BUILD_DIR WORK_DIR SOURCE_DIR GENERATOR CXX_COMPILER)
   if(NOT DEFINED ${var})
     message(FATAL_ERROR "consumer_test.cmake: ${var} is not set")
@@ -51,3 +53,12 @@ if(EXISTS ${consumer_build}/${CONFIG}/consumer)  # multi-config generators
   set(consumer ${consumer_build}/${CONFIG}/consumer)
 endif()
 run("consumer" ${consumer} ${SOURCE_DIR}/data/classroom_front)
+
+if(PYTHON)
+  # Only the prefix on the path: no PYTHONPATH from the caller, no user site.
+  set(module_dir ${prefix}/${PYTHON_DIR})
+  run("python import" ${CMAKE_COMMAND} -E env --unset=PYTHONPATH PYTHONNOUSERSITE=1
+      PYTHONPATH=${module_dir} ${PYTHON} -c
+      "import odibr, os, sys; assert os.path.dirname(odibr.__file__) == sys.argv[1], odibr.__file__; lf = odibr.load_light_field(sys.argv[2]); assert len(lf.cameras) > 0"
+      ${module_dir} ${SOURCE_DIR}/data/classroom_front)
+endif()

@@ -229,6 +229,43 @@ void bindCamera(py::module_& m) {
                     v == "linear" ? DepthQuantization::Linear : DepthQuantization::Inverse;
             })
         .def_readwrite("depth_is_distance", &CameraEntry::depth_is_distance)
+        .def_static(
+            "perspective",
+            [](const std::string& name, int width, int height, const Eigen::Matrix3d& K,
+               const Eigen::Matrix4d& world_from_camera) {
+                CameraEntry e;
+                Camera& c = e.camera;
+                c.name = name;
+                c.width = width, c.height = height;
+                c.fx = K(0, 0), c.fy = K(1, 1), c.cx = K(0, 2), c.cy = K(1, 2);
+                c.R_wc = world_from_camera.topLeftCorner<3, 3>();
+                c.C = world_from_camera.topRightCorner<3, 1>();
+                return e;
+            },
+            py::arg("name"), py::arg("width"), py::arg("height"), py::arg("K"),
+            py::arg("world_from_camera"),
+            "A perspective camera in OpenCV's conventions: K the 3×3 intrinsics (pixels, the "
+            "principal point in continuous pixel coordinates from the top-left corner), "
+            "world_from_camera the 4×4 pose (camera axes x right, y down, z forward).")
+        .def_static(
+            "perspective_mpeg",
+            [](const std::string& name, int width, int height, const Pair& focal,
+               const Pair& principal_point, const Vec3d& position,
+               const std::array<double, 3>& rotation) {
+                CameraEntry e;
+                Camera& c = e.camera;
+                c.name = name;
+                c.width = width, c.height = height;
+                c.fx = focal.first, c.fy = focal.second;
+                c.cx = principal_point.first, c.cy = principal_point.second;
+                c.R_wc = worldFromCameraFromMpeg({rotation[0], rotation[1], rotation[2]});
+                c.C = position;
+                return e;
+            },
+            py::arg("name"), py::arg("width"), py::arg("height"), py::arg("focal"),
+            py::arg("principal_point"), py::arg("position"), py::arg("rotation"),
+            "A perspective camera as an MPEG cameras.json gives it: Focal, Principle_point, "
+            "Position (X forward, Y left, Z up) and Rotation [yaw, pitch, roll] in degrees.")
         .def("__eq__", &sameEntry)
         .def("__copy__", [](const CameraEntry& e) { return e; })
         .def("__deepcopy__", [](const CameraEntry& e, const py::dict&) { return e; })
@@ -416,6 +453,23 @@ class PyRenderer {
         return film;
     }
 
+    // Views rendered with one radius, chosen for all of them (unless one was given).
+    std::vector<Film> renderViews(const std::vector<Camera>& views) {
+        const std::lock_guard<std::mutex> lock(m_mutex);
+        const auto limit = threadLimit(m_options.threads);
+        if (m_per_view) {
+            const double radius = radiusFor(*m_light_field, views, m_options.blend).radius;
+            if (!m_renderer || radius != m_radius) makeFor(views, radius);
+            m_renderer->prepare(views);
+        }
+        std::vector<Film> films;
+        for (const Camera& view : views) {
+            films.push_back(m_renderer->render(view));
+            if (m_options.inpaint == Inpaint::Depth) fillHoles(films.back());
+        }
+        return films;
+    }
+
     [[nodiscard]] std::optional<double> radius() const {
         const std::lock_guard<std::mutex> lock(m_mutex);
         return m_renderer ? std::optional<double>(m_radius) : std::nullopt;
@@ -458,7 +512,8 @@ radius: None or "auto" to choose the disk radius, else metres; zband: relative d
 that blends with the nearest sample; edge_samples: n x n colour rays on depth edges (ray); edge_subdivision: the depth-edge band as
 s x s sub-pixels (ray, 1 = pixel scale); exact: trace every active camera of a ray instead of
 taking the others' hits from their depth maps where the strongest agree (ray, the reference);
-rounding: "hybrid", "nearest" or "four" (warp); inpaint: "none" or "depth"; fix_edges:
+rounding: "hybrid", "nearest" or "four" (warp); inpaint: "depth" (the default: holes filled,
+still marked) or "none"; fix_edges:
 recolour input pixels across depth edges first; threads: worker threads (0 = all cores);
 max_memory: surfel-scene budget in bytes (None = the default share of memory).
 
@@ -493,14 +548,18 @@ void bindRenderer(py::module_& m) {
                  py::gil_scoped_release release;
                  return std::make_unique<PyRenderer>(light_field, o, views);
              }),
-             py::arg("light_field"), py::kw_only(), py::arg("method") = "ray",
-             py::arg("falloff") = "gaussian", py::arg("radius") = py::none(),
-             py::arg("zband") = kDefaultZBand, py::arg("edge_samples") = 3,
-             py::arg("edge_subdivision") = 2, py::arg("exact") = false,
-             py::arg("rounding") = "hybrid",
+             py::arg("light_field"), py::kw_only(),
+             py::arg("method") = methodName(RenderOptions{}.method),
+             py::arg("falloff") = falloffName(RenderOptions{}.blend.window.falloff),
+             py::arg("radius") = py::none(), py::arg("zband") = RenderOptions{}.blend.zband,
+             py::arg("edge_samples") = RenderOptions{}.edge_samples_per_axis,
+             py::arg("edge_subdivision") = RenderOptions{}.edge_subdivision,
+             py::arg("exact") = RenderOptions{}.exact,
+             py::arg("rounding") = roundingName(RenderOptions{}.rounding),
              py::arg("inpaint") = inpaintName(RenderOptions{}.inpaint),
-             py::arg("fix_edges") = false, py::arg("threads") = 0,
-             py::arg("max_memory") = py::none(), py::arg("views") = std::vector<CameraEntry>{})
+             py::arg("fix_edges") = RenderOptions{}.fix_edges,
+             py::arg("threads") = RenderOptions{}.threads, py::arg("max_memory") = py::none(),
+             py::arg("views") = std::vector<CameraEntry>{})
         .def(
             "render",
             [](PyRenderer& r, const CameraEntry& view) {
@@ -513,7 +572,24 @@ void bindRenderer(py::module_& m) {
             },
             py::arg("camera"),
             "Renders one view: (rgb H×W×3 uint8 sRGB as the PNG `odibr render` writes, depth "
-            "H×W float32 metres with 0 in holes, holes H×W bool).")
+            "H×W float32 metres, holes H×W bool). Holes are filled (inpaint=\"depth\", the "
+            "default) or black with depth 0 (inpaint=\"none\"); the mask marks them either way.")
+        .def(
+            "render_views",
+            [](PyRenderer& r, const std::vector<CameraEntry>& views) {
+                std::vector<Film> films;
+                {
+                    py::gil_scoped_release release;
+                    films = r.renderViews(camerasOf(views));
+                }
+                py::list out;
+                for (Film& film : films) out.append(filmArrays(std::move(film)));
+                return out;
+            },
+            py::arg("cameras"),
+            "Renders several views, as render() does each, with one auto radius chosen for all "
+            "of them (as `odibr render` chooses it for its views file): a list of (rgb, depth, "
+            "holes).")
         .def_property_readonly("radius", &PyRenderer::radius,
                                "the disk radius in metres (None until chosen per view)")
         .def_property_readonly("method",

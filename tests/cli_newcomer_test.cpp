@@ -127,5 +127,20 @@ TEST(CliDefaults, VersionUsageAndUnknownSubcommands) {
     EXPECT_NE(wrong.err.find("render"), std::string::npos) << wrong.err;
 }
 
+// An input name that names no camera is refused by analyze as by render, naming it.
+TEST(CliDefaults, UnknownInputNamesAreRefused) {
+    const ScratchDir dir("unknown-inputs");
+    const std::string views = (kSample / "gt" / "cameras.json").string();
+    for (const std::string& command :
+         {"analyze " + kSample.string() + " --inputs V001 --out " + (dir / "a").string(),
+          "render " + kSample.string() + " --views " + views + " --inputs V001 --out " +
+              (dir / "r").string()}) {
+        const auto r = runOdibr(command);
+        EXPECT_EQ(r.exit_code, 2) << command;
+        EXPECT_NE(r.err.find("V001"), std::string::npos) << r.err;
+    }
+    EXPECT_FALSE(fs::exists(dir / "a"));
+}
+
 }  // namespace
 }  // namespace odibr

@@ -53,6 +53,17 @@ TEST(NerfImport, TransformsJsonRendersAsTheNativeLightField) {
     const auto run = runOdibr("convert " + (dir / "transforms.json").string() + " --out " +
                               (dir / "imported").string());
     ASSERT_EQ(run.exit_code, 0) << run.err;
+    EXPECT_NE(run.out.find(std::to_string(list.cameras.size()) + " cameras imported"),
+              std::string::npos)
+        << run.out;
+    // Recognised by its content, not its name, and in a folder holding it.
+    std::ofstream(dir / "transforms_train.json") << transforms.dump(1);
+    for (const fs::path& source : {dir / "transforms_train.json", dir.path()}) {
+        const fs::path out = dir / ("as-" + std::to_string(source.string().size()));
+        const auto again = runOdibr("convert " + source.string() + " --out " + out.string());
+        ASSERT_EQ(again.exit_code, 0) << source << ": " << again.err;
+        EXPECT_EQ(readCameraList(out / "cameras.json").cameras.size(), list.cameras.size());
+    }
 
     const CameraList imported = readCameraList(dir / "imported" / "cameras.json");
     ASSERT_EQ(imported.cameras.size(), list.cameras.size());

@@ -251,3 +251,30 @@ def test_errors_name_the_input(tmp_path, light_field):
     with pytest.raises(odibr.Error, match="image size differs"):
         odibr.LightField.from_arrays(
             [(camera, np.zeros((8, 8, 3), np.uint8), np.ones((8, 8), np.float32))])
+
+
+def test_render_views_is_a_batch_with_one_radius(light_field, gt_cameras):
+    batch = odibr.Renderer(light_field, threads=1).render_views(gt_cameras)
+    together = odibr.Renderer(light_field, views=gt_cameras, threads=1)
+    assert len(batch) == len(gt_cameras)
+    for (rgb, depth, holes), camera in zip(batch, gt_cameras):
+        one_rgb, one_depth, one_holes = together.render(camera)
+        assert np.array_equal(rgb, one_rgb) and np.array_equal(depth, one_depth)
+        assert np.array_equal(holes, one_holes)
+
+
+def test_cameras_from_opencv_and_mpeg_arrays(gt_cameras):
+    c = gt_cameras[0]
+    K = np.array([[c.fx, 0, c.cx], [0, c.fy, c.cy], [0, 0, 1]])
+    pose = np.eye(4)
+    pose[:3, :3] = c.rotation
+    pose[:3, 3] = c.position
+    opencv = odibr.Camera.perspective(c.name, c.width, c.height, K, pose)
+    mpeg = odibr.Camera.perspective_mpeg(c.name, c.width, c.height, (c.fx, c.fy), (c.cx, c.cy),
+                                         c.position, c.ypr)
+    for made in (opencv, mpeg):
+        assert (made.width, made.height, made.fx, made.cy) == (c.width, c.height, c.fx, c.cy)
+        assert np.allclose(made.rotation, c.rotation, atol=1e-12)
+        assert np.allclose(made.position, c.position)
+    assert "OpenCV" in odibr.Camera.perspective.__doc__
+    assert "render_views" in dir(odibr.Renderer) and "inpaint" in odibr.Renderer.__doc__

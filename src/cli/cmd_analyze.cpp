@@ -6,6 +6,7 @@
 #include <cstdio>
 
 #include "commands.h"
+#include "odibr/error.h"
 #include "odibr/lightfield.h"
 #include "odibr/view_dependent.h"
 
@@ -41,8 +42,13 @@ Subcommand addAnalyze(CLI::App& app) {
                 const LightField lf = loadLightField(args->light_field);
                 std::vector<int> cameras;
                 for (const std::string& name : args->inputs) {
+                    const std::size_t before = cameras.size();
                     for (std::size_t i = 0; i < lf.views.size(); ++i) {
                         if (lf.views[i].camera().name == name) cameras.push_back(int(i));
+                    }
+                    if (cameras.size() == before) {
+                        throw Error(args->light_field, "--inputs", name,
+                                    "no input camera of that name");
                     }
                 }
                 const auto start = std::chrono::steady_clock::now();

@@ -123,11 +123,14 @@ CameraEntry convertCamera(const fs::path& dir, const CameraEntry& source, FrameR
 }
 
 int runConvert(const ConvertArgs& args) {
-    if (fs::path(args.source).filename() == "transforms.json") {
+    if (const auto transforms = transformsFileOf(args.source)) {
         if (!args.to.empty() || !args.frames.empty()) {
-            throw Error(args.source, "--to", args.to, "a transforms.json is imported as it is");
+            throw Error(transforms->string(), "--to", args.to,
+                        "a NeRF transforms file is imported as it is");
         }
-        importTransforms(args.source, args.out);
+        const std::size_t cameras = importTransforms(*transforms, args.out);
+        std::printf("%zu cameras imported from %s -> %s\n", cameras, transforms->c_str(),
+                    (fs::path(args.out) / "cameras.json").c_str());
         return 0;
     }
     if (args.to.empty()) throw Error("", "--to", "", "expected yuv, png or exr");

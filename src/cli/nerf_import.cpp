@@ -39,7 +39,23 @@ fs::path frameFile(const fs::path& dir, const std::string& name, const std::stri
 
 }  // namespace
 
-void importTransforms(const fs::path& transforms, const fs::path& out) {
+std::optional<fs::path> transformsFileOf(const fs::path& source) {
+    if (fs::is_directory(source)) {
+        if (fs::exists(source / "cameras.json")) return std::nullopt;
+        for (const char* name : {"transforms.json", "transforms_train.json"}) {
+            if (fs::exists(source / name)) return source / name;
+        }
+        return std::nullopt;
+    }
+    if (source.extension() != ".json" || !fs::is_regular_file(source)) return std::nullopt;
+    std::ifstream in(source);
+    const json root = json::parse(in, nullptr, false);
+    if (root.is_discarded() || !root.is_object()) return std::nullopt;
+    if (root.contains("frames") && !root.contains("cameras")) return source;
+    return std::nullopt;
+}
+
+std::size_t importTransforms(const fs::path& transforms, const fs::path& out) {
     const std::string file = transforms.string();
     std::ifstream in(transforms);
     if (!in) throw Error(file, "", "", "cannot read file");
@@ -139,6 +155,7 @@ void importTransforms(const fs::path& transforms, const fs::path& out) {
     }
     // Last, so that a folder without cameras.json is visibly incomplete.
     writeCameraList(out / "cameras.json", list);
+    return list.cameras.size();
 }
 
 }  // namespace odibr::cli

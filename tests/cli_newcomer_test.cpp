@@ -4,6 +4,7 @@
 
 #include <gtest/gtest.h>
 
+#include <cstdlib>
 #include <fstream>
 #include <nlohmann/json.hpp>
 #include <string>
@@ -140,6 +141,33 @@ TEST(CliDefaults, UnknownInputNamesAreRefused) {
         EXPECT_NE(r.err.find("V001"), std::string::npos) << r.err;
     }
     EXPECT_FALSE(fs::exists(dir / "a"));
+}
+
+// Where a request cannot mean what it says, the message says what would: a views folder stands
+// for its cameras.json; --shard auto outside a Slurm array, an unknown gt spec and too many
+// frames each name the valid forms or counts.
+TEST(CliDefaults, MessagesNameWhatWouldWork) {
+    const ScratchDir dir("messages");
+    const std::string render = "render " + kSample.string() + " --only A_front ";
+    const auto folder = runOdibr(render + "--views " + (kSample / "gt").string() + " --out " +
+                                 (dir / "folder").string());
+    EXPECT_EQ(folder.exit_code, 0) << folder.err;
+    ::unsetenv("SLURM_ARRAY_TASK_ID");
+    ::unsetenv("SLURM_ARRAY_TASK_COUNT");
+    const auto shard = runOdibr(render + "--views " + (kSample / "gt").string() +
+                                " --shard auto --out " + (dir / "shard").string());
+    EXPECT_EQ(shard.exit_code, 2);
+    EXPECT_NE(shard.err.find("name the shard as I/N"), std::string::npos) << shard.err;
+    const auto bogus =
+        runOdibr("synth --scene room --rig icosphere:1:0.3 --res 16 --gt bogus --out " +
+                 (dir / "synth").string());
+    EXPECT_EQ(bogus.exit_code, 2);
+    EXPECT_NE(bogus.err.find("centre, rings, facing, none"), std::string::npos) << bogus.err;
+    const auto frames = runOdibr(render + "--views " + (kSample / "gt").string() +
+                                 " --frames 0:2 --out " + (dir / "frames").string());
+    EXPECT_EQ(frames.exit_code, 2);
+    EXPECT_NE(frames.err.find("has 1 frame"), std::string::npos) << frames.err;
+    EXPECT_EQ(frames.err.find("1 frames"), std::string::npos) << frames.err;
 }
 
 }  // namespace

@@ -169,11 +169,13 @@ std::vector<Frame> framesToCompare(const EvalArgs& args, std::size_t predicted,
         range = parseFrameRange(args.frames, available);
         if (range.count != predicted) {
             throw Error("", "--frames", args.frames,
-                        "the prediction holds " + std::to_string(predicted) + " frames");
+                        "the prediction holds " + std::to_string(predicted) +
+                            (predicted == 1 ? " frame" : " frames"));
         }
     } else if (available > 1 && predicted > available) {
         throw Error(gt_file.string(), "Frames_number", std::to_string(available),
-                    "the prediction holds " + std::to_string(predicted) + " frames");
+                    "the prediction holds " + std::to_string(predicted) +
+                        (predicted == 1 ? " frame" : " frames"));
     }
     std::vector<Frame> frames;
     for (std::size_t k = 0; k < predicted; ++k) {

@@ -117,7 +117,10 @@ int runRender(const RenderArgs& args) {
     request.inputs = splitList(args.inputs);
     request.out = args.out;
     request.disk_pattern = parseDebug(args.debug);
-    request.views = selectViews(args.views, readCameraList(args.views), splitList(args.only));
+    // A folder stands for its cameras.json, as it does for the light field.
+    const fs::path views_file = cameraFileOf(args.views);
+    request.views =
+        selectViews(views_file.string(), readCameraList(views_file), splitList(args.only));
     if (args.cubemap) request.views = cubemapFacesOf(request.views);
     request.yuv_output = args.out_format == "yuv";
     if (!args.poses.empty()) {

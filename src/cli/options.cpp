@@ -131,7 +131,8 @@ FrameRange parseFrameRange(const std::string& text, std::size_t available) {
     }
     if (start + count > available) {
         throw Error("", "--frames", text,
-                    "the light field has " + std::to_string(available) + " frames");
+                    "the light field has " + std::to_string(available) +
+                        (available == 1 ? " frame" : " frames"));
     }
     return {start, count};
 }

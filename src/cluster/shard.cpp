@@ -31,12 +31,17 @@ Shard parseShard(const std::string& text, const std::string& field) {
         const std::string count = environment("SLURM_ARRAY_TASK_COUNT");
         const std::string min = environment("SLURM_ARRAY_TASK_MIN");
         int task = 0, first = 0;
+        if (id.empty() && count.empty()) {
+            throw Error("", field, "auto",
+                        "needs a Slurm job array (SLURM_ARRAY_TASK_ID and SLURM_ARRAY_TASK_COUNT "
+                        "are not set); outside one, name the shard as I/N");
+        }
         if (!readInt(id, task) || !readInt(count, shard.count) ||
             (!min.empty() && !readInt(min, first))) {
-            throw Error(
-                "", field, "auto",
-                "needs SLURM_ARRAY_TASK_ID and SLURM_ARRAY_TASK_COUNT (a job array); got '" + id +
-                    "' of '" + count + "'");
+            throw Error("", field, "auto",
+                        "needs SLURM_ARRAY_TASK_ID and SLURM_ARRAY_TASK_COUNT as integers; got "
+                        "task '" +
+                            id + "' of '" + count + "'");
         }
         shard.index = task - first + 1;
         if (shard.count < 1 || shard.index < 1 || shard.index > shard.count) {

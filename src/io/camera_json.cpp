@@ -407,7 +407,10 @@ CameraList readCameraList(const fs::path& file) {
     std::error_code ec;
     if (!fs::is_regular_file(file, ec)) {
         throw Error(file.string(), "", "",
-                    fs::exists(file, ec) ? "not a regular file" : "file not found");
+                    fs::is_directory(file, ec)
+                        ? "a folder, not a camera file (name its cameras.json)"
+                    : fs::exists(file, ec) ? "not a regular file"
+                                           : "file not found");
     }
     const auto bytes = fs::file_size(file, ec);
     if (ec || bytes > kMaxCameraFileBytes) {

@@ -116,6 +116,12 @@ std::vector<Camera> gtViews(const std::string& spec, const std::vector<Camera>& 
                 views.push_back(entry.camera);
             }
         } else if (part != "none") {
+            if (part.find(':') == std::string::npos) {
+                throw Error("", "gt spec", part,
+                            "expected default, centre, rings, facing, none, a FILE.json or a rig "
+                            "spec (icosphere:..., uvsphere:..., plane:... or cube:...), joined "
+                            "by +");
+            }
             append(makeRig(parseRigSpec(part, "gt spec"), settings, centre, "gt"));
         }
     }

@@ -88,6 +88,12 @@ int runPlay(const PlayArgs& args) {
     if (!args.gt.empty()) gt = loadLightField(args.gt);
     const std::vector<Camera> views = framesOf(args, gt);
     Player player(args.light_field, settings);
+    if (std::size_t(args.k) > player.extensionCameras()) {
+        std::fprintf(stderr,
+                     "odibr: warning: --k %d, but the extension has %zu cameras: every frame "
+                     "uses all of them\n",
+                     args.k, player.extensionCameras());
+    }
 
     fs::create_directories(args.out);
     std::ostringstream csv;

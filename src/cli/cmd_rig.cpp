@@ -43,6 +43,14 @@ int runRig(const RigArgs& args) {
         entry.camera = camera;
         list.cameras.push_back(entry);
     }
+    // A rig this large is rarely meant (icosphere:9 has 655 362 cameras).
+    constexpr std::size_t kLargeRig = 100000;
+    if (cameras.size() > kLargeRig) {
+        std::fprintf(stderr,
+                     "odibr: warning: %zu cameras, a camera file of about %zu MB; a smaller "
+                     "subdivision or count may be what was meant\n",
+                     cameras.size(), cameras.size() * 600 / 1000000);
+    }
     writeCameraList(args.out, list);
     std::printf("%s: %zu cameras", list.content_name.c_str(), cameras.size());
     if (cameras.size() <= kMaxSpacingCameras) {

@@ -226,6 +226,16 @@ TEST(Coverage, GrowsWithTheRadiusAndFullAtTheCentreOfAWideRig) {
     }
     EXPECT_LT(CoverageProbe(rig, {Falloff::Gaussian, 0.05}, 512).coveredFraction(Vec3d::Zero()),
               1.0);
+    // A ball smaller than what the rig covers: the search stops at its farthest corner, and the
+    // sizes say they are lower bounds; a ball larger is bounded within it.
+    const CoverageProbe wide(rig, {Falloff::Gaussian, 0.6}, 512);
+    const CoverageReport small =
+        measureCoverage(wide, parseVolume("sphere:0.02"), Vec3d::Zero(), 50);
+    EXPECT_TRUE(small.sphere_at_limit && small.cube_at_limit);
+    EXPECT_NEAR(small.sphere_radius, 0.02 * std::sqrt(3.0), 1e-9);
+    const CoverageReport large = measureCoverage(wide, parseVolume("sphere:2"), Vec3d::Zero(), 50);
+    EXPECT_FALSE(large.sphere_at_limit);
+    EXPECT_LT(large.sphere_radius, 2 * std::sqrt(3.0));
 }
 
 TEST(Coverage, CliWritesOneCsvLinePerPosition) {

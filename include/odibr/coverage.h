@@ -41,6 +41,9 @@ struct CoverageReport {
     // Around `centre`: the largest sphere radius / cube half edge with every sampled position
     // fully covered (to within `step`; 0 when the centre itself is not).
     double sphere_radius = 0, cube_half_edge = 0, step = 0;
+    // Whether the search reached its limit (the volume's farthest corner) still covered: the
+    // size is then a lower bound.
+    bool sphere_at_limit = false, cube_at_limit = false;
 };
 
 // `samples` positions of the volume (a low-discrepancy sequence, so runs repeat exactly) and

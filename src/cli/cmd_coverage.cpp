@@ -85,11 +85,17 @@ int runCoverage(const CoverageArgs& args) {
         "%zu positions (%.1f %%) fully covered\n",
         volumeSpecText(volume).c_str(), args.samples, 100 * report.mean, 100 * report.min,
         report.full, 100.0 * double(report.full) / args.samples);
+    // At the search's limit a size is only a lower bound: the coverage may reach farther.
+    const auto atLeast = [](bool at_limit) { return at_limit ? "at least " : ""; };
     std::printf(
-        "full coverage around the rig centre: sphere of radius %.4f m, cube of half edge "
-        "%.4f m (steps of %.4f m)%s%s\n",
-        report.sphere_radius, report.cube_half_edge, report.step, args.csv.empty() ? "" : " -> ",
-        args.csv.c_str());
+        "full coverage around the rig centre: sphere of radius %s%.4f m, cube of half edge "
+        "%s%.4f m (steps of %.4f m%s)%s%s\n",
+        atLeast(report.sphere_at_limit), report.sphere_radius, atLeast(report.cube_at_limit),
+        report.cube_half_edge, report.step,
+        report.sphere_at_limit || report.cube_at_limit
+            ? "; searched out to the volume's farthest corner"
+            : "",
+        args.csv.empty() ? "" : " -> ", args.csv.c_str());
     return 0;
 }
 

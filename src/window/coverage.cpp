@@ -35,13 +35,16 @@ bool shellCovered(const CoverageProbe& probe, const std::vector<Vec3d>& position
     return std::all_of(covered.begin(), covered.end(), [](char c) { return c != 0; });
 }
 
-// Largest shell size s (a multiple of `step`) such that every shell up to s is covered.
+// Largest shell size s (a multiple of `step`) such that every shell up to s is covered;
+// `at_limit` when the last shell searched was covered too (s is then only a lower bound).
 template <typename ShellAt>
-double largestCovered(const CoverageProbe& probe, double step, ShellAt&& shell_at) {
+double largestCovered(const CoverageProbe& probe, double step, bool& at_limit, ShellAt&& shell_at) {
+    at_limit = false;
     if (!shellCovered(probe, shell_at(0.0))) return 0;
     for (int j = 1; j <= kShells; ++j) {
         if (!shellCovered(probe, shell_at(j * step))) return (j - 1) * step;
     }
+    at_limit = true;
     return kShells * step;
 }
 
@@ -118,12 +121,13 @@ CoverageReport measureCoverage(const CoverageProbe& probe, const Volume& volume,
     }
     report.step = extent / kShells;
     const std::vector<Vec3d> unit = sphereDirections(kShellPositions);
-    report.sphere_radius = largestCovered(probe, report.step, [&](double r) {
-        std::vector<Vec3d> shell;
-        for (const Vec3d& d : unit) shell.push_back(centre + r * d);
-        return shell;
-    });
-    report.cube_half_edge = largestCovered(probe, report.step, [&](double s) {
+    report.sphere_radius =
+        largestCovered(probe, report.step, report.sphere_at_limit, [&](double r) {
+            std::vector<Vec3d> shell;
+            for (const Vec3d& d : unit) shell.push_back(centre + r * d);
+            return shell;
+        });
+    report.cube_half_edge = largestCovered(probe, report.step, report.cube_at_limit, [&](double s) {
         Volume cube;
         cube.extent = Vec3d::Constant(2 * s);
         cube.centre = centre;

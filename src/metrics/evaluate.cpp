@@ -50,7 +50,10 @@ ViewFigures evaluateView(const EncodedPair& pair, const Camera& camera, const De
 
 ViewFigures evaluateFilm(const Film& film, const View& truth) {
     if (film.width() != truth.color.width || film.height() != truth.color.height) {
-        throw Error("", "ground truth", truth.camera().name, "differs in size from the render");
+        throw Error("", "ground truth", truth.camera().name,
+                    "is " + std::to_string(truth.color.width) + "x" +
+                        std::to_string(truth.color.height) + ", the render " +
+                        std::to_string(film.width()) + "x" + std::to_string(film.height()));
     }
     const bool has_depth = !film.depth.pixels.empty() && !truth.depth.pixels.empty();
     const DepthError depth =

@@ -515,7 +515,9 @@ taking the others' hits from their depth maps where the strongest agree (ray, th
 rounding: "hybrid", "nearest" or "four" (warp); inpaint: "depth" (the default: holes filled,
 still marked) or "none"; fix_edges:
 recolour input pixels across depth edges first; threads: worker threads (0 = all cores);
-max_memory: surfel-scene budget in bytes (None = the default share of memory).
+max_memory: surfel-scene budget in bytes (None = the default share of memory);
+view_dependent: "auto" (a parallax layer where screening finds view-dependent pixels), "on" or
+"off"; layers: a folder `odibr analyze` wrote, to use instead of analysing.
 
 views: the cameras that will be rendered. The auto radius is chosen once for all of them,
 as `odibr render` chooses it for the cameras of its --views file, so that a render of one of
@@ -529,7 +531,8 @@ void bindRenderer(py::module_& m) {
                          int edge_samples, int edge_subdivision, bool exact,
                          const std::string& rounding, const std::string& inpaint, bool fix_edges,
                          int threads, std::optional<std::size_t> max_memory,
-                         const std::vector<CameraEntry>& views) {
+                         const std::vector<CameraEntry>& views, const std::string& view_dependent,
+                         const std::optional<fs::path>& layers) {
                  RenderOptions o;
                  o.method = parsed(methodFromName(method), "method", method, "ray or warp");
                  o.blend.window.falloff =
@@ -545,6 +548,9 @@ void bindRenderer(py::module_& m) {
                  o.fix_edges = fix_edges;
                  o.threads = threads;
                  o.max_memory_bytes = max_memory.value_or(0);
+                 o.view_dependent = parsed(viewDependentFromName(view_dependent), "view_dependent",
+                                           view_dependent, "auto, on or off");
+                 if (layers) o.layers = *layers;
                  py::gil_scoped_release release;
                  return std::make_unique<PyRenderer>(light_field, o, views);
              }),
@@ -559,7 +565,9 @@ void bindRenderer(py::module_& m) {
              py::arg("inpaint") = inpaintName(RenderOptions{}.inpaint),
              py::arg("fix_edges") = RenderOptions{}.fix_edges,
              py::arg("threads") = RenderOptions{}.threads, py::arg("max_memory") = py::none(),
-             py::arg("views") = std::vector<CameraEntry>{})
+             py::arg("views") = std::vector<CameraEntry>{},
+             py::arg("view_dependent") = viewDependentName(RenderOptions{}.view_dependent),
+             py::arg("layers") = py::none())
         .def(
             "render",
             [](PyRenderer& r, const CameraEntry& view) {
@@ -603,6 +611,11 @@ void bindFilesAndMetrics(py::module_& m) {
     m.def(
         "read_cameras", [](const fs::path& file) { return readCameraList(file).cameras; },
         py::arg("path"), "The cameras of an MPEG cameras.json.");
+    m.def(
+        "cubemap_faces", [](const CameraEntry& view) { return cubemapFacesOf({view}); },
+        py::arg("camera"),
+        "The six 90° faces of a view (<Name>_px, _nx, _py, _ny, _pz, _nz) at its angular "
+        "resolution, as `odibr render --cubemap` renders them.");
     m.def(
         "write_cameras",
         [](const fs::path& file, const std::vector<CameraEntry>& cameras,

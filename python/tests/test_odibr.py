@@ -278,3 +278,15 @@ def test_cameras_from_opencv_and_mpeg_arrays(gt_cameras):
         assert np.allclose(made.position, c.position)
     assert "OpenCV" in odibr.Camera.perspective.__doc__
     assert "render_views" in dir(odibr.Renderer) and "inpaint" in odibr.Renderer.__doc__
+
+
+def test_view_dependent_layers_and_cubemap_faces(light_field, gt_cameras):
+    off = odibr.Renderer(light_field, views=gt_cameras, view_dependent="off", threads=1)
+    auto = odibr.Renderer(light_field, views=gt_cameras, threads=1)
+    # The sample has no view-dependent surface: auto renders exactly as off.
+    assert np.array_equal(off.render(gt_cameras[0])[0], auto.render(gt_cameras[0])[0])
+    with pytest.raises(ValueError, match="view_dependent"):
+        odibr.Renderer(light_field, view_dependent="sometimes")
+    faces = odibr.cubemap_faces(gt_cameras[0])
+    assert [f.name for f in faces] == [gt_cameras[0].name + s
+                                       for s in ("_px", "_nx", "_py", "_ny", "_pz", "_nz")]

@@ -10,7 +10,9 @@
 #include "odibr/atomic_file.h"
 #include "odibr/error.h"
 #include "odibr/evaluate.h"
+#include "odibr/inpaint.h"
 #include "odibr/play.h"
+#include "odibr/render.h"
 #include "odibr/rig.h"
 #include "options.h"
 
@@ -20,12 +22,16 @@ namespace fs = std::filesystem;
 
 namespace {
 
+// The command line's rendering defaults are the library's (RenderOptions).
+const RenderOptions kDefaults;
+
 struct PlayArgs {
     std::string light_field, poses, out, gt, camera, projection = "perspective", res = "512";
-    std::string radius = "auto", falloff = "gaussian", method = "ray";
+    std::string radius = "auto", falloff = falloffName(kDefaults.blend.window.falloff);
+    std::string method = methodName(kDefaults.method), inpaint = inpaintName(kDefaults.inpaint);
     double fov = 90;
-    float zband = kDefaultZBand;
-    int k = 3, threads = 0;
+    float zband = kDefaults.blend.zband;
+    int k = 3, threads = kDefaults.threads;
 };
 
 // The virtual camera's model: the first camera of a JSON file, or one from the options.
@@ -82,6 +88,7 @@ int runPlay(const PlayArgs& args) {
     settings.blend.window.radius = parseRadius(args.radius);
     settings.blend.zband = args.zband;
     settings.forward_warp = args.method == "warp";
+    const Inpaint inpaint = parseInpaint(args.inpaint);
 
     // Every view of the trace, and its gt view when there is one.
     LightField gt;
@@ -104,7 +111,9 @@ int runPlay(const PlayArgs& args) {
     std::size_t reused = 0, psnr_frames = 0;
     for (std::size_t i = 0; i < views.size(); ++i) {
         FrameStats stats;
-        const Film film = player.render(views[i], &stats);
+        Film film = player.render(views[i], &stats);
+        // As `render` does: the holes filled, their mask (and the figures below) as rendered.
+        if (inpaint == Inpaint::Depth) (void)fillHoles(film);
         writeFilm(args.out, views[i].name, film);
         total += stats.load_seconds + stats.render_seconds;
         render_total += stats.render_seconds;
@@ -166,6 +175,10 @@ Subcommand addPlay(CLI::App& app) {
                     "Disk radius: auto (base factor x the extension's spacing) | metres")
         ->capture_default_str();
     sub->add_option("--zband", args->zband, "Relative depth band that blends with the nearest")
+        ->capture_default_str();
+    sub->add_option("--inpaint", args->inpaint,
+                    "Fill holes: depth (push-pull from the background side; the mask keeps them) "
+                    "| none")
         ->capture_default_str();
     sub->add_option("--threads", args->threads, "Worker threads (0 = all cores)")
         ->capture_default_str();

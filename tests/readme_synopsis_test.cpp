@@ -27,19 +27,44 @@ std::set<std::string> flagsIn(const std::string& text) {
     return flags;
 }
 
-// Per subcommand, the flags its lines of the README's "## Commands" block name.
+// Per subcommand, the flags its lines of the README's "## Commands" block name. A line
+// "NAME = [--flag ...]" in the block defines a group of flags that a command line takes by
+// naming [NAME].
 std::map<std::string, std::set<std::string>> readmeSynopsis() {
     const std::string readme = readText(std::string(ODIBR_SOURCE_DIR) + "/README.md");
     const auto start = readme.find("## Commands\n\n```sh\n");
     const auto end = readme.find("```", start + 20);
-    std::istringstream block(readme.substr(start, end - start));
+    const std::string text = readme.substr(start, end - start);
+    const std::regex group_line("^([A-Z]+) = (.*)");
+    std::map<std::string, std::set<std::string>> groups;
+    {
+        std::istringstream block(text);
+        std::string line, group;
+        while (std::getline(block, line)) {
+            std::smatch m;
+            if (std::regex_search(line, m, group_line)) {
+                group = m[1];
+            } else if (line.rfind("odibr ", 0) == 0) {
+                group.clear();
+            }
+            if (group.empty()) continue;
+            for (const std::string& f : flagsIn(line)) groups[group].insert(f);
+        }
+    }
+    std::istringstream block(text);
     std::map<std::string, std::set<std::string>> synopsis;
     std::string line, command;
     while (std::getline(block, line)) {
         std::smatch m;
         if (std::regex_search(line, m, std::regex("^odibr ([a-z]+)"))) command = m[1];
+        if (std::regex_search(line, group_line)) command.clear();
         if (command.empty()) continue;
         for (const std::string& f : flagsIn(line)) synopsis[command].insert(f);
+        for (const auto& [name, flags] : groups) {
+            if (line.find("[" + name + "]") != std::string::npos) {
+                synopsis[command].insert(flags.begin(), flags.end());
+            }
+        }
     }
     return synopsis;
 }

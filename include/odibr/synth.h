@@ -20,6 +20,7 @@
 
 #include "odibr/camera.h"
 #include "odibr/image.h"
+#include "odibr/input_faults.h"
 #include "odibr/play.h"
 #include "odibr/rig.h"
 
@@ -215,5 +216,10 @@ SynthLightFieldStats writeSyntheticLightField(const std::vector<SynthScene>& fra
                                               const std::filesystem::path& dir,
                                               bool gt_truth_layers = false,
                                               const std::vector<Pose>& gt_poses = {});
+
+// Puts faults into the inputs of the synthetic light field in DIR (as writeSyntheticViews wrote
+// them: 8-bit sRGB colour, float depth; every frame) and records them in DIR/input_faults.json;
+// its ground truth stays exact.
+void putInputFaults(const std::filesystem::path& dir, const InputFaults& faults);
 
 }  // namespace odibr

@@ -8,6 +8,7 @@
 
 #include "commands.h"
 #include "nerf_import.h"
+#include "odibr/atomic_file.h"
 #include "odibr/camera_json.h"
 #include "odibr/error.h"
 #include "odibr/image_io.h"
@@ -26,6 +27,7 @@ enum class Target { Yuv, Png, Exr };
 struct ConvertArgs {
     std::string source, to, out, frames;
     int color_bits = 0;  // YUV colour bit depth; 0 = the source's BitDepthColor
+    InputFaults faults;  // put into the converted inputs
 };
 
 // sRGB encoding that keeps negative values (on the linear segment) instead of clipping them.
@@ -61,8 +63,9 @@ bool anyInvalidDepth(const fs::path& dir, const CameraEntry& source, FrameRange 
 }
 
 // One camera's frames, converted; returns its entry in the new cameras.json.
-CameraEntry convertCamera(const fs::path& dir, const CameraEntry& source, FrameRange range,
-                          Target target, int color_bits, const fs::path& out) {
+CameraEntry convertCamera(const fs::path& dir, const CameraEntry& source, std::size_t index,
+                          FrameRange range, Target target, int color_bits,
+                          const InputFaults& faults, const fs::path& out) {
     const Camera& cam = source.camera;
     CameraEntry entry = source;
     entry.has_invalid_depth = anyInvalidDepth(dir, source, range);
@@ -70,9 +73,13 @@ CameraEntry convertCamera(const fs::path& dir, const CameraEntry& source, FrameR
     const bool sequence = range.count > 1;
     for (std::size_t k = 0; k < range.count; ++k) {
         const std::size_t frame = range.start + k;
-        const Image colour = loadColor(colorFileOf(dir, source, frame), source, frame);
-        std::size_t invalid = 0;
-        const Image depth = loadDepth(depthFileOf(dir, source, frame), source, invalid, frame);
+        View view;
+        view.entry = source;
+        view.color = loadColor(colorFileOf(dir, source, frame), source, frame);
+        view.depth = loadDepth(depthFileOf(dir, source, frame), source, view.invalid_depth, frame);
+        applyInputFaults(view, index, frame, faults);
+        const Image& colour = view.color;
+        const Image& depth = view.depth;
         if (target == Target::Yuv) {
             colour_frames.push_back(rgbToYuv(encoded(colour), color_bits, source.yuv));
             depth_frames.push_back(depthToYuv(depth, source.bit_depth_depth, source.depth_chroma,
@@ -134,6 +141,7 @@ int runConvert(const ConvertArgs& args) {
         return 0;
     }
     if (args.to.empty()) throw Error("", "--to", "", "expected yuv, png or exr");
+    validate(args.faults);
     const Target target = args.to == "yuv"   ? Target::Yuv
                           : args.to == "png" ? Target::Png
                                              : Target::Exr;
@@ -169,10 +177,14 @@ int runConvert(const ConvertArgs& args) {
     converted.frames = int(range.count);
     for (std::size_t i = 0; i < list.cameras.size(); ++i) {
         const int bits = args.color_bits ? args.color_bits : list.cameras[i].bit_depth_color;
-        converted.cameras[i] = convertCamera(dir, list.cameras[i], range, target, bits, out);
+        converted.cameras[i] =
+            convertCamera(dir, list.cameras[i], i, range, target, bits, args.faults, out);
         std::printf("%s: %zu frames\n", list.cameras[i].camera.name.c_str(), range.count);
     }
     // Last, so that a folder without cameras.json is visibly incomplete.
+    if (args.faults.any()) {
+        writeTextAtomically(out / kInputFaultsFile, inputFaultsJson(args.faults));
+    }
     writeCameraList(out / "cameras.json", converted);
     return 0;
 }
@@ -194,6 +206,7 @@ Subcommand addConvert(CLI::App& app) {
         ->check(CLI::IsMember({"yuv", "png", "exr"}));
     sub->add_option("--out", args->out, "Output folder")->required();
     sub->add_option("--frames", args->frames, "START:COUNT (default: every frame)");
+    addInputFaultOptions(*sub, args->faults);
     sub->add_option("--color-bits", args->color_bits,
                     "YUV colour bit depth (default: the source's BitDepthColor; 16 after --to png)")
         ->check(CLI::Range(8, 16));

@@ -21,6 +21,7 @@ struct SynthArgs {
     int frames = 1;
     int threads = 0;
     bool truth_layers = false;
+    InputFaults faults;  // put into the rig's inputs, not the ground truth
 };
 
 void printStats(const char* what, const SynthStats& s, const std::string& dir) {
@@ -58,9 +59,15 @@ int runSynth(const SynthArgs& args) {
                 args.samples);
     if (args.frames > 1) std::printf(", %d frames", args.frames);
     std::printf("\n");
+    validate(args.faults);
     const SynthLightFieldStats stats =
         writeSyntheticLightField(frames, rig, gt, args.samples, args.out, args.truth_layers, poses);
+    if (args.faults.any()) putInputFaults(args.out, args.faults);
     printStats("rig", stats.rig, args.out);
+    if (args.faults.any()) {
+        std::printf("  input faults (ground truth exact) -> %s/%s\n", args.out.c_str(),
+                    kInputFaultsFile);
+    }
     if (!gt.empty()) printStats("gt", stats.gt, args.out + "/gt");
     return 0;
 }
@@ -93,6 +100,7 @@ Subcommand addSynth(CLI::App& app) {
     sub->add_option("--poses", args->poses,
                     "Pose trace (X,Y,Z,Yaw,Pitch,Roll per line): frame k of the gt views moved "
                     "by line k, as render --poses moves its views");
+    addInputFaultOptions(*sub, args->faults);
     sub->add_flag("--truth-layers", args->truth_layers,
                   "Also write each gt view's <Name>_virtual_depth.exr and <Name>_mirror.png");
     sub->add_option("--threads", args->threads, "Worker threads (0 = all cores)")

@@ -84,6 +84,21 @@ std::size_t parseMemorySize(const std::string& text) {
     return std::size_t(value * scale);
 }
 
+void addInputFaultOptions(CLI::App& sub, InputFaults& f) {
+    sub.add_option("--depth-blur", f.depth_blur_px,
+                   "Input faults: soft depth edges, a Gaussian blur of inverse depth (sigma, px)");
+    sub.add_option("--depth-noise", f.depth_noise,
+                   "Input faults: relative depth noise (standard deviation, e.g. 0.005)");
+    sub.add_option("--depth-levels", f.depth_levels,
+                   "Input faults: depth quantised to N levels of inverse depth (1024 = 10 bits)");
+    sub.add_option("--depth-shift-every", f.depth_shift_every,
+                   "Input faults: every k-th camera's depth one pixel to the right of its colour");
+    sub.add_option("--color-noise", f.color_noise,
+                   "Input faults: sRGB colour noise (standard deviation, fraction of full scale)");
+    sub.add_option("--fault-seed", f.seed, "Input faults: the seed of their noise")
+        ->capture_default_str();
+}
+
 std::string flagOf(const std::string& field) {
     static const std::map<std::string, std::string> flags = {
         {"zband", "--zband"},
@@ -95,6 +110,11 @@ std::string flagOf(const std::string& field) {
         {"out", "--out"},
         {"k", "--k"},
         {"max_dist", "--max-dist"},
+        {"depth_blur_px", "--depth-blur"},
+        {"depth_noise", "--depth-noise"},
+        {"depth_levels", "--depth-levels"},
+        {"depth_shift_every", "--depth-shift-every"},
+        {"color_noise", "--color-noise"},
         {"center", "--center"},
         {"tiles", "--tiles"},
         {"disk_pattern", "--debug disk-pattern"},

@@ -9,7 +9,10 @@
 #include <string>
 #include <vector>
 
+#include <CLI/CLI.hpp>
+
 #include "odibr/inpaint.h"
+#include "odibr/input_faults.h"
 #include "odibr/render.h"
 #include "odibr/rig.h"
 
@@ -42,6 +45,10 @@ namespace odibr::cli {
 [[nodiscard]] Inpaint parseInpaint(const std::string& text);    // --inpaint none | depth
 // --view-dependent auto | on | off
 [[nodiscard]] ViewDependent parseViewDependent(const std::string& text);
+
+// The options that put faults into the inputs a command writes (input_faults.h): --depth-blur,
+// --depth-noise, --depth-levels, --depth-shift-every, --color-noise, --fault-seed.
+void addInputFaultOptions(CLI::App& sub, InputFaults& faults);
 
 // A --max-memory value: "512M", "8G", "1.5G" (binary units) or plain bytes; "" is 0 (the
 // default budget).

@@ -85,7 +85,7 @@ void RayRenderer::Impl::findHits(const ViewContext& ctx, const TileCameras& tile
         const float gathered_share = kOwnHitGatheredShare * untraced;
         ++counts.rays;
         counts.camera_rays += ray.count;
-        RayCamera* e = &work.cameras[ray.first];
+        RayCamera* e = work.cameras.data() + ray.first;
         const CameraHit* first_hit = nullptr;
         ray.next = 0;
         while (ray.next < ray.count && (settings.exact || ray.next < ctx.traced_cameras ||
@@ -128,7 +128,7 @@ void RayRenderer::Impl::findHits(const ViewContext& ctx, const TileCameras& tile
     // of its nearest hit (and, on own-hit rays, a camera's farther hit where its own depth map
     // sees past the nearest).
     for (RayState& ray : work.rays) {
-        RayCamera* e = &work.cameras[ray.first];
+        RayCamera* e = work.cameras.data() + ray.first;
         for (std::uint32_t k = ray.next; k < ray.count; ++k) {
             if (e[k].state == RayCamera::kHit) ray.t_min = std::min(ray.t_min, e[k].hit.t);
         }

@@ -4,6 +4,7 @@
 #include <chrono>
 #include <limits>
 
+#include "odibr/atomic_file.h"
 #include "odibr/camera_json.h"
 #include "odibr/error.h"
 #include "odibr/image_io.h"
@@ -131,6 +132,23 @@ SynthLightFieldStats writeSyntheticLightField(const SynthScene& scene,
                                               const fs::path& dir, bool gt_truth_layers) {
     return writeSyntheticLightField(std::vector<SynthScene>{scene}, rig, gt, samples, dir,
                                     gt_truth_layers);
+}
+
+void putInputFaults(const fs::path& dir, const InputFaults& faults) {
+    validate(faults);
+    const std::size_t frames =
+        std::size_t(std::max(readCameraList(dir / "cameras.json").frames, 1));
+    for (std::size_t k = 0; k < frames; ++k) {
+        LightField lf = loadLightField(dir, {}, k);
+        for (std::size_t i = 0; i < lf.views.size(); ++i) {
+            View& view = lf.views[i];
+            applyInputFaults(view, i, k, faults);
+            writeImageFile(colorFileOf(dir, view.entry, k), srgbEncoded(view.color),
+                           SampleType::Uint8);
+            writeImageFile(depthFileOf(dir, view.entry, k), view.depth, SampleType::Float);
+        }
+    }
+    writeTextAtomically(dir / kInputFaultsFile, inputFaultsJson(faults));
 }
 
 }  // namespace odibr

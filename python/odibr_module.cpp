@@ -514,7 +514,8 @@ s x s sub-pixels (ray, 1 = pixel scale); exact: trace every active camera of a r
 taking the others' hits from their depth maps where the strongest agree (ray, the reference);
 rounding: "hybrid", "nearest" or "four" (warp); inpaint: "depth" (the default: holes filled,
 still marked) or "none"; fix_edges:
-recolour input pixels across depth edges first; threads: worker threads (0 = all cores);
+recolour input pixels across depth edges first; depth_repair: "auto" (soft depth edges of
+the inputs repaired where found), "on" or "off"; threads: worker threads (0 = all cores);
 max_memory: surfel-scene budget in bytes (None = the default share of memory);
 view_dependent: "auto" (a parallax layer where screening finds view-dependent pixels), "on" or
 "off"; layers: a folder `odibr analyze` wrote, to use instead of analysing.
@@ -532,7 +533,7 @@ void bindRenderer(py::module_& m) {
                          const std::string& rounding, const std::string& inpaint, bool fix_edges,
                          int threads, std::optional<std::size_t> max_memory,
                          const std::vector<CameraEntry>& views, const std::string& view_dependent,
-                         const std::optional<fs::path>& layers) {
+                         const std::optional<fs::path>& layers, const std::string& depth_repair) {
                  RenderOptions o;
                  o.method = parsed(methodFromName(method), "method", method, "ray or warp");
                  o.blend.window.falloff =
@@ -546,6 +547,8 @@ void bindRenderer(py::module_& m) {
                                      "hybrid, nearest or four");
                  o.inpaint = parsed(inpaintFromName(inpaint), "inpaint", inpaint, "none or depth");
                  o.fix_edges = fix_edges;
+                 o.depth_repair.mode = parsed(depthRepairFromName(depth_repair), "depth_repair",
+                                              depth_repair, "auto, on or off");
                  o.threads = threads;
                  o.max_memory_bytes = max_memory.value_or(0);
                  o.view_dependent = parsed(viewDependentFromName(view_dependent), "view_dependent",
@@ -567,7 +570,8 @@ void bindRenderer(py::module_& m) {
              py::arg("threads") = RenderOptions{}.threads, py::arg("max_memory") = py::none(),
              py::arg("views") = std::vector<CameraEntry>{},
              py::arg("view_dependent") = viewDependentName(RenderOptions{}.view_dependent),
-             py::arg("layers") = py::none())
+             py::arg("layers") = py::none(),
+             py::arg("depth_repair") = depthRepairName(RenderOptions{}.depth_repair.mode))
         .def(
             "render",
             [](PyRenderer& r, const CameraEntry& view) {

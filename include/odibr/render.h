@@ -18,6 +18,7 @@
 
 #include "odibr/blend.h"
 #include "odibr/camera_json.h"
+#include "odibr/depth_repair.h"
 #include "odibr/film.h"
 #include "odibr/inpaint.h"
 #include "odibr/lightfield.h"
@@ -85,6 +86,8 @@ struct RenderOptions {
     // Holes filled from the background side (their mask still says where); None keeps them.
     Inpaint inpaint = Inpaint::Depth;
     bool fix_edges = false;  // recolour input pixels across depth edges first (the pipeline's)
+    // Soft depth edges of the inputs repaired first (depth_repair.h); by default where found.
+    DepthRepairSettings depth_repair;
     std::size_t max_memory_bytes = 0;  // surfel-scene budget; 0 = defaultMemoryBudget()
     int threads = 0;                   // worker threads; 0 = all cores
     ViewDependent view_dependent = ViewDependent::Auto;
@@ -138,11 +141,21 @@ void validate(const RenderOptions& options);
                                                      const std::vector<Camera>& views,
                                                      const std::vector<ParallaxLayer>& layers);
 
-// The light field a render uses: `light_field` itself, or, when the options fix depth edges, a
-// copy with them fixed (`stats`, when given, receives what fixing did).
+// What conditioning the inputs did: per input, what the depth repair found (empty when it is
+// off), and what fixing the edges' colour did.
+struct InputConditioning {
+    std::vector<DepthRepairStats> depth_repair;
+    std::optional<EdgeFixStats> edge_fix;
+};
+
+// The light field a render uses: `light_field` itself, or, where the options repair its depth
+// or fix its depth edges and there is something to change, a copy with that done (`report`,
+// when given, receives what was found and done).
 [[nodiscard]] std::shared_ptr<const LightField> inputsFor(
     std::shared_ptr<const LightField> light_field, const RenderOptions& options,
-    std::optional<EdgeFixStats>* stats = nullptr);
+    InputConditioning* report = nullptr);
+// The same, in place.
+InputConditioning conditionInputs(LightField& light_field, const RenderOptions& options);
 
 struct ViewReport {
     std::string name;
@@ -162,7 +175,7 @@ struct RenderReport {
     bool radius_auto = true;
     std::size_t inputs = 0;
     double setup_seconds = 0;  // loading, edge fixing, radius choice and scene builds
-    std::optional<EdgeFixStats> edge_fix;
+    InputConditioning conditioning;
     std::vector<ViewReport> views;
     std::optional<RenderStats> ray;  // the ray renderer's statistics
     ViewDependentReport view_dependent;

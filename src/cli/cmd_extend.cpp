@@ -26,6 +26,7 @@ struct ExtendArgs {
     int k = 1, edge_samples = kDefaults.edge_samples_per_axis;
     int edge_subdivision = kDefaults.edge_subdivision, threads = kDefaults.threads;
     bool exact = kDefaults.exact;
+    std::string depth_repair = depthRepairName(kDefaults.depth_repair.mode);
     std::vector<double> centre, depth_range;
     bool merge = false, quiet = false;
 };
@@ -67,6 +68,7 @@ ExtendOptions optionsOf(const ExtendArgs& args) {
     o.render.edge_samples_per_axis = args.edge_samples;
     o.render.edge_subdivision = args.edge_subdivision;
     o.render.exact = args.exact;
+    o.render.depth_repair.mode = parseDepthRepair(args.depth_repair);
     o.shard = parseShard(args.shard);
     o.quiet = args.quiet;
     return o;
@@ -152,6 +154,9 @@ Subcommand addExtend(CLI::App& app) {
         ->check(CLI::Range(1, 4));
     sub->add_flag("--exact", args->exact,
                   "Trace every active camera of a ray (the reference for the default fast path)");
+    sub->add_option("--depth-repair", args->depth_repair,
+                    "Soft (estimated) depth edges of the inputs repaired first: auto | on | off")
+        ->capture_default_str();
     sub->add_option("--threads", args->threads, "Worker threads (0 = all cores)")
         ->capture_default_str();
     sub->add_flag("--quiet", args->quiet, "No progress line");

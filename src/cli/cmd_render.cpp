@@ -34,6 +34,7 @@ struct RenderArgs {
     int edge_subdivision = kDefaults.edge_subdivision;
     std::string inpaint = inpaintName(kDefaults.inpaint), debug, frames, out_format = "png", poses;
     bool fix_edges = kDefaults.fix_edges;
+    std::string depth_repair = depthRepairName(kDefaults.depth_repair.mode);
     bool cubemap = false;
     bool exact = kDefaults.exact;
     std::string view_dependent = viewDependentName(kDefaults.view_dependent), layers;
@@ -107,6 +108,7 @@ int runRender(const RenderArgs& args) {
     options.edge_subdivision = args.edge_subdivision;
     options.exact = args.exact;
     options.fix_edges = args.fix_edges;
+    options.depth_repair.mode = parseDepthRepair(args.depth_repair);
     options.threads = args.threads;
     options.view_dependent = parseViewDependent(args.view_dependent);
     options.layers = args.layers;
@@ -149,9 +151,19 @@ int runRender(const RenderArgs& args) {
             r.inputs, request.views.size(), methodName(r.method),
             falloffName(r.options.blend.window.falloff), r.radius.radius,
             r.radius_auto ? " (auto)" : "", r.setup_seconds);
-        if (r.edge_fix) {
-            std::printf("fixed edges: %zu of %zu edge pixels recoloured\n", r.edge_fix->fixed(),
-                        r.edge_fix->edge_pixels);
+        std::size_t repaired = 0, changed = 0;
+        for (const DepthRepairStats& s : r.conditioning.depth_repair) {
+            repaired += s.repaired;
+            changed += s.changed;
+        }
+        if (repaired > 0) {
+            std::printf(
+                "depth repaired in %zu of %zu inputs: %zu ramp pixels given a side's depth\n",
+                repaired, r.conditioning.depth_repair.size(), changed);
+        }
+        if (r.conditioning.edge_fix) {
+            std::printf("fixed edges: %zu of %zu edge pixels recoloured\n",
+                        r.conditioning.edge_fix->fixed(), r.conditioning.edge_fix->edge_pixels);
         }
     };
     request.on_view = [](const ViewReport& v) {
@@ -217,6 +229,10 @@ Subcommand addRender(CLI::App& app) {
         ->capture_default_str();
     sub->add_flag("--fix-edges", args->fix_edges,
                   "Recolour input pixels whose colour belongs across a depth edge");
+    sub->add_option("--depth-repair", args->depth_repair,
+                    "Soft (estimated) depth edges of the inputs repaired first: auto (inputs "
+                    "found to have them) | on | off")
+        ->capture_default_str();
     sub->add_option("--debug", args->debug,
                     "Diagnostic images per view: disk-pattern (<Name>_disks.png)");
     sub->add_option("--threads", args->threads, "Worker threads (0 = all cores)")

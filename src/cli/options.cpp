@@ -63,6 +63,10 @@ ViewDependent parseViewDependent(const std::string& text) {
                   "expected auto, on or off");
 }
 
+DepthRepair parseDepthRepair(const std::string& text) {
+    return parsed(depthRepairFromName(text), "--depth-repair", text, "expected auto, on or off");
+}
+
 std::size_t parseMemorySize(const std::string& text) {
     if (text.empty()) return 0;
     std::size_t used = 0;

@@ -45,6 +45,7 @@ namespace odibr::cli {
 [[nodiscard]] Inpaint parseInpaint(const std::string& text);    // --inpaint none | depth
 // --view-dependent auto | on | off
 [[nodiscard]] ViewDependent parseViewDependent(const std::string& text);
+[[nodiscard]] DepthRepair parseDepthRepair(const std::string& text);  // --depth-repair
 
 // The options that put faults into the inputs a command writes (input_faults.h): --depth-blur,
 // --depth-noise, --depth-levels, --depth-shift-every, --color-noise, --fault-seed.

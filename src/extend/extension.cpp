@@ -63,7 +63,7 @@ ExtendSummary runExtension(const ExtendOptions& options) {
     }
     auto inputs = std::make_shared<const LightField>(loadLightField(options.light_field));
     ExtendJob job = planJob(options, *inputs);
-    return runHere(options, std::move(inputs), std::move(job));
+    return runHere(options, inputsFor(std::move(inputs), options.render), std::move(job));
 }
 
 std::size_t mergeExtension(const fs::path& dir) {

@@ -71,7 +71,8 @@ ExtendJob planJob(const ExtendOptions& options, const LightField& inputs) {
                    {"zband", options.render.blend.zband},
                    {"edge_samples", options.render.edge_samples_per_axis},
                    {"edge_subdivision", options.render.edge_subdivision},
-                   {"exact", options.render.exact}};
+                   {"exact", options.render.exact},
+                   {"depth_repair", depthRepairName(options.render.depth_repair.mode)}};
     d["cameras"] = json::parse(cameraListText(planned));
     job.fingerprint = fnv1a(d.dump());
     return job;

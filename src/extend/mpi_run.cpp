@@ -32,6 +32,7 @@ ExtendSummary runWithMpi(const ExtendOptions& options) {
     try {
         inputs = std::make_shared<const LightField>(loadLightField(options.light_field));
         job = planJob(options, *inputs);
+        inputs = inputsFor(std::move(inputs), options.render);
     } catch (...) {
         failure = std::current_exception();
     }

@@ -246,12 +246,37 @@ void renderInto(RenderReport& report, std::shared_ptr<const LightField> light_fi
 
 std::shared_ptr<const LightField> inputsFor(std::shared_ptr<const LightField> light_field,
                                             const RenderOptions& options,
-                                            std::optional<EdgeFixStats>* stats) {
-    if (!options.fix_edges) return light_field;
-    auto fixed = std::make_shared<LightField>(*light_field);
-    const EdgeFixStats fixing = fixDepthEdges(*fixed);
-    if (stats) *stats = fixing;
-    return fixed;
+                                            InputConditioning* report) {
+    InputConditioning found;
+    std::shared_ptr<LightField> changed;
+    // Copied only once a view is to change, so that inputs left as they are cost no memory.
+    const auto copy = [&] {
+        if (!changed) changed = std::make_shared<LightField>(*light_field);
+        return changed;
+    };
+    if (options.depth_repair.mode != DepthRepair::Off) {
+        std::vector<DepthRepairResult> results = repairedDepths(*light_field, options.depth_repair);
+        for (std::size_t i = 0; i < results.size(); ++i) {
+            DepthRepairResult& result = results[i];
+            if (result.stats.repaired) {
+                View& view = copy()->views[i];
+                view.depth = std::move(result.depth);
+            }
+            found.depth_repair.push_back(result.stats);
+        }
+    }
+    if (options.fix_edges) found.edge_fix = fixDepthEdges(*copy());
+    if (report) *report = std::move(found);
+    return changed ? std::shared_ptr<const LightField>(changed) : light_field;
+}
+
+InputConditioning conditionInputs(LightField& light_field, const RenderOptions& options) {
+    InputConditioning done;
+    if (options.depth_repair.mode != DepthRepair::Off) {
+        done.depth_repair = repairDepth(light_field, options.depth_repair);
+    }
+    if (options.fix_edges) done.edge_fix = fixDepthEdges(light_field);
+    return done;
 }
 
 RenderReport renderViews(std::shared_ptr<const LightField> light_field,
@@ -262,7 +287,7 @@ RenderReport renderViews(std::shared_ptr<const LightField> light_field,
     const auto limit = threadLimit(options.threads);
     const auto start = std::chrono::steady_clock::now();
     RenderReport report;
-    light_field = inputsFor(std::move(light_field), options, &report.edge_fix);
+    light_field = inputsFor(std::move(light_field), options, &report.conditioning);
     renderInto(report, std::move(light_field), views, options, start, {}, sink);
     return report;
 }
@@ -294,7 +319,7 @@ RenderReport renderFrames(const FolderRender& request, const RenderOptions& opti
         RenderReport report;
         auto light_field = std::make_shared<LightField>(loadLightField(
             request.light_field, request.inputs, video ? request.frames.start + k : 0));
-        if (options.fix_edges) report.edge_fix = fixDepthEdges(*light_field);
+        report.conditioning = conditionInputs(*light_field, options);
         std::vector<Camera> views = camerasOf(request.views);
         if (!poses.empty()) {
             for (Camera& view : views) view = cameraMovedBy(view, poses[k]);
@@ -391,11 +416,27 @@ nlohmann::json reportObject(const RenderReport& report) {
                            {"fix_edges", o.fix_edges},
                            {"debug", nlohmann::json::array()},
                            {"views", views}};
-    if (report.edge_fix) {
-        json["edge_fix"] = {{"edge_pixels", report.edge_fix->edge_pixels},
-                            {"foreground_fixed", report.edge_fix->foreground_fixed},
-                            {"background_fixed", report.edge_fix->background_fixed}};
+    const InputConditioning& conditioning = report.conditioning;
+    if (conditioning.edge_fix) {
+        json["edge_fix"] = {{"edge_pixels", conditioning.edge_fix->edge_pixels},
+                            {"foreground_fixed", conditioning.edge_fix->foreground_fixed},
+                            {"background_fixed", conditioning.edge_fix->background_fixed}};
     }
+    nlohmann::json repair = {{"mode", depthRepairName(o.depth_repair.mode)},
+                             {"inputs", nlohmann::json::array()}};
+    for (const DepthRepairStats& r : conditioning.depth_repair) {
+        repair["inputs"].push_back({{"name", r.input},
+                                    {"edge_zone_pixels", r.edge_zone_pixels},
+                                    {"ramp_pixels", r.ramp_pixels},
+                                    {"ramp_share", r.rampShare()},
+                                    {"steps", r.steps},
+                                    {"sharp_share", r.sharpShare()},
+                                    {"noise", r.noise},
+                                    {"repaired", r.repaired},
+                                    {"changed", r.changed},
+                                    {"kept", r.kept}});
+    }
+    json["depth_repair"] = repair;
     const ViewDependentReport& vd = report.view_dependent;
     json["view_dependent"] = {{"mode", viewDependentName(vd.mode)},
                               {"source", vd.source},

@@ -56,6 +56,7 @@ json renderSettings(const RenderOptions& o) {
             {"rounding", roundingName(o.rounding)},
             {"inpaint", inpaintName(o.inpaint)},
             {"fix_edges", o.fix_edges},
+            {"depth_repair", depthRepairName(o.depth_repair.mode)},
             {"view_dependent", viewDependentName(o.view_dependent)},
             {"layers", o.layers.string()}};
 }

@@ -74,7 +74,7 @@ class PartRenderer {
         auto light_field = std::make_shared<LightField>(
             loadLightField(folder.light_field, folder.inputs,
                            m_job.frames.count > 0 ? m_job.frames.start + frame : 0));
-        if (m_options.fix_edges) (void)fixDepthEdges(*light_field);
+        (void)conditionInputs(*light_field, m_options);
         m_views = m_job.viewsOfFrame(frame);
         // The radius is chosen for all the frame's views, as one process chooses it.
         RenderReport report;

@@ -36,7 +36,7 @@ struct DepthRepairSettings {
     // sharp (exact depth steps between two pixels; soft edges spread the step over several).
     float sharp_share = 0.5f;
     // The nearest inputs whose colour decides a ramp pixel's depth.
-    int neighbours = 6;
+    int neighbours = 10;
     // The radius, in pixels, that ramp pixels look for reliable neighbours in.
     int search_radius = 12;
     // Colour distance (sRGB, a fraction of full scale) at which a neighbour's weight falls to

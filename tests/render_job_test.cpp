@@ -64,6 +64,15 @@ TEST_F(RenderJobTest, ShardsMergedEqualOneProcess) {
     ASSERT_EQ(merge.exit_code, 0) << merge.err;
     EXPECT_FALSE(fs::exists(dir / "parts"));
     test::expectSameFiles(outputOf(reference()), outputOf(dir.path()));
+    // Its report names the radius the shards chose, as one process's does, and every view's
+    // seconds.
+    const auto merged = nlohmann::json::parse(test::readText(dir / "report.json"));
+    const auto single = nlohmann::json::parse(test::readText(reference() / "report.json"));
+    EXPECT_TRUE(merged["radius_auto"].get<bool>());
+    EXPECT_GT(merged["render"]["radius"].get<double>(), 0);
+    EXPECT_DOUBLE_EQ(merged["render"]["radius"].get<double>(), single["radius"].get<double>());
+    ASSERT_EQ(merged["views"].size(), single["views"].size());
+    for (const auto& view : merged["views"]) EXPECT_GT(view["seconds"].get<double>(), 0) << view;
     // The merged job is done: a rerun of a shard renders nothing and changes nothing.
     const auto again = test::runOdibr(renderArgs(dir.path(), "--shard 2/3"));
     ASSERT_EQ(again.exit_code, 0) << again.err;

@@ -91,6 +91,10 @@ fs::path PlannedRenderJob::partFile(const fs::path& dir, std::size_t index) cons
     return dir / kPartsFolder / (partName(index) + ".exr");
 }
 
+fs::path PlannedRenderJob::partReportFile(const fs::path& dir, std::size_t index) const {
+    return dir / kPartsFolder / (partName(index) + ".json");
+}
+
 std::vector<Camera> PlannedRenderJob::viewsOfFrame(std::size_t frame) const {
     std::vector<Camera> moved = camerasOf(views);
     if (!poses.empty()) {

@@ -40,6 +40,9 @@ struct PlannedRenderJob {
     [[nodiscard]] std::string partName(std::size_t index) const;
     [[nodiscard]] std::filesystem::path partFile(const std::filesystem::path& dir,
                                                  std::size_t index) const;
+    // Beside each part, what rendering it took: {"seconds", "radius"} (the frame's disk radius).
+    [[nodiscard]] std::filesystem::path partReportFile(const std::filesystem::path& dir,
+                                                       std::size_t index) const;
     // The views of frame k of the job, moved by its pose.
     [[nodiscard]] std::vector<Camera> viewsOfFrame(std::size_t frame) const;
 };

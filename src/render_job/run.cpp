@@ -3,12 +3,14 @@
 #include <chrono>
 #include <exception>
 #include <memory>
+#include <nlohmann/json.hpp>
 #include <optional>
 #include <set>
 
 #include "cluster/mpi_share.h"
 #include "cluster/progress.h"
 #include "job.h"
+#include "odibr/atomic_file.h"
 #include "odibr/error.h"
 #include "odibr/interrupt.h"
 #include "odibr/lightfield.h"
@@ -54,6 +56,7 @@ class PartRenderer {
     void render(std::size_t index) {
         const PartId id = m_job.part(index);
         if (m_frame != id.frame) load(id.frame);
+        const auto start = std::chrono::steady_clock::now();
         const Camera& view = m_views[id.view];
         const Renderer& renderer = *m_renderer.renderer;
         Film tile;
@@ -64,6 +67,12 @@ class PartRenderer {
             tile = cropFilm(renderer.renderPixels(view, maskAround(rect, view.width, view.height)),
                             rect);
         }
+        const double seconds =
+            std::chrono::duration<double>(std::chrono::steady_clock::now() - start).count();
+        // The report first: a part whose image is there has its report too.
+        const nlohmann::json report = {{"seconds", seconds}, {"radius", m_radius}};
+        writeTextAtomically(m_job.partReportFile(m_request.folder.out, index),
+                            report.dump() + "\n");
         writePart(m_job.partFile(m_request.folder.out, index), tile);
     }
 
@@ -79,6 +88,7 @@ class PartRenderer {
         // The radius is chosen for all the frame's views, as one process chooses it.
         RenderReport report;
         m_renderer = frameRenderer(report, std::move(light_field), m_views, m_options);
+        m_radius = report.radius.radius;
         std::set<std::size_t> needed;
         for (const std::size_t i : m_pending) {
             if (m_job.part(i).frame == frame) needed.insert(m_job.part(i).view);
@@ -96,6 +106,7 @@ class PartRenderer {
     std::optional<std::size_t> m_frame;
     std::vector<Camera> m_views;
     FrameRenderer m_renderer;
+    double m_radius = 0;
 };
 
 // What a folder holds of a job, and what is left to render.

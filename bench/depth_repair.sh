@@ -5,8 +5,8 @@
 # (the gt stays exact) and rendered at the gt views with --depth-repair off and auto. Per set and
 # fault: mean and lowest psnr_valid, the output depth's median and 95th-percentile relative
 # error, the inputs repaired, and the stage's cost as a ratio of the 9-or-more-view render
-# (setup seconds with auto less those with off, over the render seconds of off; wall time on
-# all cores, the same in both). Writes depth_repair.md into OUT.
+# (report.json's depth_repair seconds with auto over the render seconds of off; wall time on
+# all cores, both). Writes depth_repair.md into OUT.
 #
 # Usage: bench/depth_repair.sh [OUT]   (default bench-results/depth_repair)
 #   BUILD  environment: the build folder holding odibr (default build)
@@ -60,7 +60,8 @@ titles = {"thin": "synth thin (icosphere:2:0.4, 42 inputs of 256², 16 gt views)
 lines = ["# Depth repair against input faults (--depth-repair off → auto)", "",
          "psnr_valid in dB (mean over the gt views, lowest view in brackets); depth error relative "
          "to the exact gt depth, median / 95th percentile; cost: the stage's seconds over the "
-         "render's (wall, all cores).", ""]
+         "render's (wall, all cores). The renders ran beside other work on this 2-core machine: the "
+         "cost column is a ratio within one run, its seconds are not.", ""]
 for name in sets:
     lines += [f"## {titles.get(name, name)}", "",
               "| inputs | psnr_valid off | psnr_valid auto | depth off | depth auto | repaired | cost |",
@@ -77,7 +78,7 @@ for name in sets:
         inputs = rep["auto"]["depth_repair"]["inputs"]
         repaired = sum(1 for r in inputs if r["repaired"])
         render = sum(v["seconds"] for v in rep["off"]["views"])
-        cost = (rep["auto"]["setup_seconds"] - rep["off"]["setup_seconds"]) / render
+        cost = rep["auto"]["depth_repair"]["seconds"] / render
         lines.append(f"| {fault} | {psnr('off')} | {psnr('auto')} | {depth('off')} | "
                      f"{depth('auto')} | {repaired} of {len(inputs)} | {cost:.2f} |")
     lines.append("")

@@ -151,6 +151,7 @@ TEST(DepthRepair, SoftEdgedLightFieldRendersCloserToTheTruth) {
     const nlohmann::json repaired = renderAndEval(soft, "auto");
     const auto report = nlohmann::json::parse(readText(dir / "soft-auto" / "report.json"));
     EXPECT_EQ(report["depth_repair"]["mode"], "auto");
+    EXPECT_GT(report["depth_repair"]["seconds"].get<double>(), 0);
     int repaired_inputs = 0;
     for (const auto& input : report["depth_repair"]["inputs"]) {
         repaired_inputs += input["repaired"].get<bool>();

@@ -145,6 +145,7 @@ void validate(const RenderOptions& options);
 // off), and what fixing the edges' colour did.
 struct InputConditioning {
     std::vector<DepthRepairStats> depth_repair;
+    double depth_repair_seconds = 0;
     std::optional<EdgeFixStats> edge_fix;
 };
 

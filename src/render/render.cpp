@@ -255,6 +255,7 @@ std::shared_ptr<const LightField> inputsFor(std::shared_ptr<const LightField> li
         return changed;
     };
     if (options.depth_repair.mode != DepthRepair::Off) {
+        const auto start = std::chrono::steady_clock::now();
         std::vector<DepthRepairResult> results = repairedDepths(*light_field, options.depth_repair);
         for (std::size_t i = 0; i < results.size(); ++i) {
             DepthRepairResult& result = results[i];
@@ -264,6 +265,8 @@ std::shared_ptr<const LightField> inputsFor(std::shared_ptr<const LightField> li
             }
             found.depth_repair.push_back(result.stats);
         }
+        found.depth_repair_seconds =
+            std::chrono::duration<double>(std::chrono::steady_clock::now() - start).count();
     }
     if (options.fix_edges) found.edge_fix = fixDepthEdges(*copy());
     if (report) *report = std::move(found);
@@ -273,7 +276,10 @@ std::shared_ptr<const LightField> inputsFor(std::shared_ptr<const LightField> li
 InputConditioning conditionInputs(LightField& light_field, const RenderOptions& options) {
     InputConditioning done;
     if (options.depth_repair.mode != DepthRepair::Off) {
+        const auto start = std::chrono::steady_clock::now();
         done.depth_repair = repairDepth(light_field, options.depth_repair);
+        done.depth_repair_seconds =
+            std::chrono::duration<double>(std::chrono::steady_clock::now() - start).count();
     }
     if (options.fix_edges) done.edge_fix = fixDepthEdges(light_field);
     return done;
@@ -423,6 +429,7 @@ nlohmann::json reportObject(const RenderReport& report) {
                             {"background_fixed", conditioning.edge_fix->background_fixed}};
     }
     nlohmann::json repair = {{"mode", depthRepairName(o.depth_repair.mode)},
+                             {"seconds", conditioning.depth_repair_seconds},
                              {"inputs", nlohmann::json::array()}};
     for (const DepthRepairStats& r : conditioning.depth_repair) {
         repair["inputs"].push_back({{"name", r.input},

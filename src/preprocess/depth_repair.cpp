@@ -377,6 +377,9 @@ struct Choice {
 
 Choice bestInverse(const RampCoster& coster, const std::vector<float>& inverse, int w, int h, int x,
                    int y, float side, std::vector<float>& scratch) {
+    // A side the neighbours agree with within the margin no swept depth can beat.
+    const float side_cost = side > 0 ? coster.cost(x, y, side, scratch) : 0.0f;
+    if (side > 0 && !(side_cost > kSideMargin)) return {side, false};
     const auto [lo, hi] = rampRange(inverse, w, h, x, y);
     std::array<float, kSweepSteps> costs{};
     int best = -1;
@@ -391,7 +394,6 @@ Choice bestInverse(const RampCoster& coster, const std::vector<float>& inverse, 
     if (best < 0) return {side, false};
     const float best_cost = costs[std::size_t(best)];
     // The side stands unless the neighbours see it and agree with another depth better.
-    const float side_cost = side > 0 ? coster.cost(x, y, side, scratch) : 0.0f;
     if (side > 0 && !(side_cost > best_cost + kSideMargin)) return {side, false};
     int first = best, last = best;
     while (first > 0 && costs[std::size_t(first - 1)] <= best_cost + kPlateau) --first;

@@ -135,6 +135,12 @@ double estimateNoise(const std::vector<float>& inverse, const std::vector<std::u
     return 1.4826 * double(*middle) / std::sqrt(0.8);
 }
 
+// Between two RGB colours.
+float squaredDistance(const float* a, const float* b) {
+    return (a[0] - b[0]) * (a[0] - b[0]) + (a[1] - b[1]) * (a[1] - b[1]) +
+           (a[2] - b[2]) * (a[2] - b[2]);
+}
+
 // The inverse depth of the reliable neighbours within `r` whose colour is the pixel's (a
 // colour- and distance-weighted median); 0 where no neighbour's colour is close enough.
 float sideOf(const std::vector<float>& inverse, const std::vector<std::uint8_t>& ramp,
@@ -152,8 +158,7 @@ float sideOf(const std::vector<float>& inverse, const std::vector<std::uint8_t>&
             const std::size_t q = std::size_t(qy) * w + qx;
             if (ramp[q] || inverse[q] <= 0) continue;
             const float* c = &encoded[3 * q];
-            const float dc = (c[0] - own[0]) * (c[0] - own[0]) + (c[1] - own[1]) * (c[1] - own[1]) +
-                             (c[2] - own[2]) * (c[2] - own[2]);
+            const float dc = squaredDistance(c, own);
             const float colour = std::exp(colour_scale * dc);
             const float d2 = float((qx - x) * (qx - x) + (qy - y) * (qy - y));
             const float weight = colour * std::exp(spatial_scale * d2);
@@ -427,9 +432,7 @@ void settleSwept(std::vector<float>& inverse, const std::vector<Choice>& choices
                     const std::size_t q = std::size_t(qy) * w + qx;
                     if (!choices[q].swept) continue;
                     const float* c = &encoded[3 * q];
-                    const float dc = (c[0] - own[0]) * (c[0] - own[0]) +
-                                     (c[1] - own[1]) * (c[1] - own[1]) +
-                                     (c[2] - own[2]) * (c[2] - own[2]);
+                    const float dc = squaredDistance(c, own);
                     const float weight = std::exp(colour_scale * dc);
                     events.push_back({choices[q].lo, weight});
                     events.push_back({choices[q].hi, -weight});

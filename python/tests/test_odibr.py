@@ -290,3 +290,12 @@ def test_view_dependent_layers_and_cubemap_faces(light_field, gt_cameras):
     faces = odibr.cubemap_faces(gt_cameras[0])
     assert [f.name for f in faces] == [gt_cameras[0].name + s
                                        for s in ("_px", "_nx", "_py", "_ny", "_pz", "_nz")]
+
+
+def test_depth_repair_leaves_exact_depth_alone(light_field, gt_cameras):
+    off = odibr.Renderer(light_field, views=gt_cameras, depth_repair="off", threads=1)
+    auto = odibr.Renderer(light_field, views=gt_cameras, threads=1)
+    # The sample's depth is exact: its steps are sharp, so auto repairs nothing.
+    assert np.array_equal(off.render(gt_cameras[0])[0], auto.render(gt_cameras[0])[0])
+    with pytest.raises(ValueError, match="depth_repair"):
+        odibr.Renderer(light_field, depth_repair="sometimes")

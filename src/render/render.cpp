@@ -244,45 +244,47 @@ void renderInto(RenderReport& report, std::shared_ptr<const LightField> light_fi
 
 }  // namespace
 
+namespace {
+
+// The options' conditioning of `source`'s inputs, written into the light field `target()`
+// gives: `source` itself, or a copy made the first time a view is to change.
+InputConditioning condition(const LightField& source, const std::function<LightField&()>& target,
+                            const RenderOptions& options) {
+    InputConditioning done;
+    if (options.depth_repair.mode != DepthRepair::Off) {
+        const auto start = std::chrono::steady_clock::now();
+        std::vector<DepthRepairResult> results = repairedDepths(source, options.depth_repair);
+        for (std::size_t i = 0; i < results.size(); ++i) {
+            if (results[i].stats.repaired) target().views[i].depth = std::move(results[i].depth);
+            done.depth_repair.push_back(results[i].stats);
+        }
+        done.depth_repair_seconds = secondsSince(start);
+    }
+    if (options.fix_edges) done.edge_fix = fixDepthEdges(target());
+    return done;
+}
+
+}  // namespace
+
 std::shared_ptr<const LightField> inputsFor(std::shared_ptr<const LightField> light_field,
                                             const RenderOptions& options,
                                             InputConditioning* report) {
-    InputConditioning found;
-    std::shared_ptr<LightField> changed;
     // Copied only once a view is to change, so that inputs left as they are cost no memory.
-    const auto copy = [&] {
-        if (!changed) changed = std::make_shared<LightField>(*light_field);
-        return changed;
-    };
-    if (options.depth_repair.mode != DepthRepair::Off) {
-        const auto start = std::chrono::steady_clock::now();
-        std::vector<DepthRepairResult> results = repairedDepths(*light_field, options.depth_repair);
-        for (std::size_t i = 0; i < results.size(); ++i) {
-            DepthRepairResult& result = results[i];
-            if (result.stats.repaired) {
-                View& view = copy()->views[i];
-                view.depth = std::move(result.depth);
-            }
-            found.depth_repair.push_back(result.stats);
-        }
-        found.depth_repair_seconds =
-            std::chrono::duration<double>(std::chrono::steady_clock::now() - start).count();
-    }
-    if (options.fix_edges) found.edge_fix = fixDepthEdges(*copy());
-    if (report) *report = std::move(found);
+    std::shared_ptr<LightField> changed;
+    InputConditioning done = condition(
+        *light_field,
+        [&]() -> LightField& {
+            if (!changed) changed = std::make_shared<LightField>(*light_field);
+            return *changed;
+        },
+        options);
+    if (report) *report = std::move(done);
     return changed ? std::shared_ptr<const LightField>(changed) : light_field;
 }
 
 InputConditioning conditionInputs(LightField& light_field, const RenderOptions& options) {
-    InputConditioning done;
-    if (options.depth_repair.mode != DepthRepair::Off) {
-        const auto start = std::chrono::steady_clock::now();
-        done.depth_repair = repairDepth(light_field, options.depth_repair);
-        done.depth_repair_seconds =
-            std::chrono::duration<double>(std::chrono::steady_clock::now() - start).count();
-    }
-    if (options.fix_edges) done.edge_fix = fixDepthEdges(light_field);
-    return done;
+    return condition(
+        light_field, [&]() -> LightField& { return light_field; }, options);
 }
 
 RenderReport renderViews(std::shared_ptr<const LightField> light_field,

@@ -77,10 +77,18 @@ float bestRunResidual(const std::vector<float>& inverse, int w, int h, int x, in
     return best;
 }
 
-// Per pixel, whether its (2r+1)² neighbourhood's inverse depths span more than `threshold` of
-// their largest (a depth edge's zone); separable running minimum and maximum.
-std::vector<std::uint8_t> edgeZone(const std::vector<float>& inverse, int w, int h, int r,
-                                   float threshold) {
+// Per pixel, the least and greatest inverse depth of its (2r+1)² neighbourhood (infinity and 0
+// where it holds no depth); separable running minimum and maximum.
+struct WindowRange {
+    std::vector<float> lo, hi;
+
+    // Whether the neighbourhood spans more than `threshold` of its largest: a depth edge's zone.
+    [[nodiscard]] bool spans(std::size_t p, float threshold) const {
+        return hi[p] > 0 && hi[p] - lo[p] > threshold * hi[p];
+    }
+};
+
+WindowRange windowRange(const std::vector<float>& inverse, int w, int h, int r) {
     const float kInf = std::numeric_limits<float>::infinity();
     std::vector<float> lo(inverse.size()), hi(inverse.size());
     tbb::parallel_for(0, h, [&](int y) {
@@ -93,7 +101,7 @@ std::vector<std::uint8_t> edgeZone(const std::vector<float>& inverse, int w, int
             lo[std::size_t(y) * w + x] = a, hi[std::size_t(y) * w + x] = b;
         }
     });
-    std::vector<std::uint8_t> zone(inverse.size());
+    WindowRange range{std::vector<float>(inverse.size()), std::vector<float>(inverse.size())};
     tbb::parallel_for(0, h, [&](int y) {
         for (int x = 0; x < w; ++x) {
             float a = kInf, b = 0;
@@ -101,22 +109,22 @@ std::vector<std::uint8_t> edgeZone(const std::vector<float>& inverse, int w, int
                 a = std::min(a, lo[std::size_t(k) * w + x]);
                 b = std::max(b, hi[std::size_t(k) * w + x]);
             }
-            zone[std::size_t(y) * w + x] = b > 0 && b - a > threshold * b;
+            range.lo[std::size_t(y) * w + x] = a, range.hi[std::size_t(y) * w + x] = b;
         }
     });
-    return zone;
+    return range;
 }
 
 // The relative noise of inverse depth away from edges: the robust spread of each pixel's
 // distance from the mean of its centred 5-pixel runs (for independent noise of deviation σ that
 // distance has deviation √0.8 σ).
-double estimateNoise(const std::vector<float>& inverse, const std::vector<std::uint8_t>& zone,
+double estimateNoise(const std::vector<float>& inverse, const WindowRange& window, float threshold,
                      int w, int h) {
     std::vector<float> residuals;
     for (int y = 2; y + 2 < h; y += 2) {
         for (int x = 2; x + 2 < w; x += 2) {
             const std::size_t p = std::size_t(y) * w + x;
-            if (zone[p] || inverse[p] <= 0) continue;
+            if (window.spans(p, threshold) || inverse[p] <= 0) continue;
             for (const auto [dx, dy] : {std::array<int, 2>{1, 0}, std::array<int, 2>{0, 1}}) {
                 float sum = 0;
                 bool complete = true;
@@ -141,8 +149,9 @@ float squaredDistance(const float* a, const float* b) {
            (a[2] - b[2]) * (a[2] - b[2]);
 }
 
-// The inverse depth of the reliable neighbours within `r` whose colour is the pixel's (a
-// colour- and distance-weighted median); 0 where no neighbour's colour is close enough.
+// The inverse depth of the reliable neighbours within the search radius whose colour is the
+// pixel's (a colour- and distance-weighted median); 0 where no neighbour's colour is close
+// enough.
 float sideOf(const std::vector<float>& inverse, const std::vector<std::uint8_t>& ramp,
              const std::vector<float>& encoded, int w, int h, int x, int y,
              const DepthRepairSettings& s, std::vector<std::array<float, 2>>& candidates) {
@@ -199,11 +208,13 @@ std::vector<float> meanOf3x3(const std::vector<float>& inverse, int w, int h) {
     return out;
 }
 
-// What one view's depth shows: its inverse depth, its ramp pixels and what was counted.
+// What one view's depth shows: its ramp pixels and what was counted; for a view to repair, its
+// inverse depth and the range of its 9 × 9 neighbourhoods too (the sweep's bounds).
 struct RampAnalysis {
-    std::vector<float> inverse;
     std::vector<std::uint8_t> ramp;
     DepthRepairStats stats;
+    std::vector<float> inverse;
+    WindowRange window;
 };
 
 // The steps of more than `threshold` between 4-neighbours, and those of them sharp: the step
@@ -245,8 +256,9 @@ RampAnalysis analyseRamps(const View& view, const DepthRepairSettings& s) {
     const int w = view.depth.width, h = view.depth.height;
     a.inverse = inverseDepthOf(view.depth);
     const std::vector<float>& inverse = a.inverse;
-    const std::vector<std::uint8_t> zone = edgeZone(inverse, w, h, kRun - 1, s.edge_threshold);
-    stats.noise = estimateNoise(inverse, zone, w, h);
+    a.window = windowRange(inverse, w, h, kRun - 1);
+    const auto inZone = [&](std::size_t p) { return a.window.spans(p, s.edge_threshold); };
+    stats.noise = estimateNoise(inverse, a.window, s.edge_threshold, w, h);
     countSteps(inverse, w, h, s.edge_threshold, stats);
     // Noisy depth is tested for linearity after a 3 × 3 mean, which divides the noise by 3;
     // linear within the noise left (4σ, at least kMinTolerance).
@@ -258,7 +270,7 @@ RampAnalysis analyseRamps(const View& view, const DepthRepairSettings& s) {
     tbb::parallel_for(0, h, [&](int y) {
         for (int x = 0; x < w; ++x) {
             const std::size_t p = std::size_t(y) * w + x;
-            if (!zone[p] || inverse[p] <= 0) continue;
+            if (!inZone(p) || inverse[p] <= 0) continue;
             const float along_x = bestRunResidual(runs, w, h, x, y, 1, 0);
             const float along_y = bestRunResidual(runs, w, h, x, y, 0, 1);
             // No complete run (beside a hole or the border): nothing to tell it by.
@@ -267,12 +279,13 @@ RampAnalysis analyseRamps(const View& view, const DepthRepairSettings& s) {
         }
     });
     for (std::size_t p = 0; p < a.ramp.size(); ++p) {
-        stats.edge_zone_pixels += zone[p] && inverse[p] > 0;
+        stats.edge_zone_pixels += inZone(p) && inverse[p] > 0;
         stats.ramp_pixels += a.ramp[p];
     }
     stats.repaired = s.mode == DepthRepair::On ||
                      (s.mode == DepthRepair::Auto && stats.ramp_pixels > 0 &&
                       stats.steps >= kMinSteps && stats.sharpShare() < double(s.sharp_share));
+    if (!stats.repaired) a.inverse = {}, a.window = {};  // a neighbour needs its ramp alone
     return a;
 }
 
@@ -355,24 +368,6 @@ class RampCoster {
     std::vector<int> m_neighbours;
 };
 
-// The inverse depth range a ramp pixel's true surface may lie in: from the farthest of its
-// 9×9 neighbourhood to beyond the nearest, since a thin object's blurred peak falls short of
-// its own depth.
-std::array<float, 2> rampRange(const std::vector<float>& inverse, int w, int h, int x, int y) {
-    float lo = std::numeric_limits<float>::infinity(), hi = 0;
-    for (int qy = std::max(0, y - 4); qy <= std::min(h - 1, y + 4); ++qy) {
-        for (int qx = std::max(0, x - 4); qx <= std::min(w - 1, x + 4); ++qx) {
-            const float v = inverse[std::size_t(qy) * w + qx];
-            if (v > 0) lo = std::min(lo, v), hi = std::max(hi, v);
-        }
-    }
-    return {lo, lo + kThinReach * (hi - lo)};
-}
-
-// The inverse depth the neighbours' colours agree with best over a sweep of the ramp range:
-// the middle of the run of steps about the best that are as good within kPlateau (a uniformly
-// coloured object matches over a range of depths). The colour-guided side where it is about as
-// good (the neighbours cannot tell on uniform colour). 0 where neither is known.
 struct Choice {
     float inverse = 0;
     bool swept = false;  // found by the sweep, not the side
@@ -380,12 +375,18 @@ struct Choice {
     float lo = 0, hi = 0;
 };
 
-Choice bestInverse(const RampCoster& coster, const std::vector<float>& inverse, int w, int h, int x,
-                   int y, float side, std::vector<float>& scratch) {
+// The inverse depth the neighbours' colours agree with best over a sweep of the ramp range (from
+// the farthest of the pixel's 9 × 9 neighbourhood to kThinReach times its rise above it, since a
+// thin object's blurred peak falls short of its own depth): the middle of the run of steps about
+// the best that are as good within kPlateau (a uniformly coloured object matches over a range of
+// depths). The colour-guided side where it is about as good (the neighbours cannot tell on
+// uniform colour). 0 where neither is known.
+Choice bestInverse(const RampCoster& coster, const WindowRange& window, std::size_t p, int x, int y,
+                   float side, std::vector<float>& scratch) {
     // A side the neighbours agree with within the margin no swept depth can beat.
     const float side_cost = side > 0 ? coster.cost(x, y, side, scratch) : 0.0f;
     if (side > 0 && !(side_cost > kSideMargin)) return {side, false};
-    const auto [lo, hi] = rampRange(inverse, w, h, x, y);
+    const float lo = window.lo[p], hi = lo + kThinReach * (window.hi[p] - lo);
     std::array<float, kSweepSteps> costs{};
     int best = -1;
     const float step = (hi - lo) / float(kSweepSteps - 1);
@@ -494,7 +495,7 @@ std::vector<DepthRepairResult> repairedDepths(const LightField& lf, const DepthR
                 if (!a.ramp[p]) continue;
                 const float side =
                     sideOf(a.inverse, a.ramp, images[i].rgb, w, h, x, y, s, candidates);
-                choices[p] = bestInverse(coster, a.inverse, w, h, x, y, side, scratch);
+                choices[p] = bestInverse(coster, a.window, p, x, y, side, scratch);
                 repaired[p] = choices[p].inverse;
             }
         });

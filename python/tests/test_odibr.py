@@ -280,22 +280,18 @@ def test_cameras_from_opencv_and_mpeg_arrays(gt_cameras):
     assert "render_views" in dir(odibr.Renderer) and "inpaint" in odibr.Renderer.__doc__
 
 
-def test_view_dependent_layers_and_cubemap_faces(light_field, gt_cameras):
-    off = odibr.Renderer(light_field, views=gt_cameras, view_dependent="off", threads=1)
+# The sample has no view-dependent surface, and its depth is exact (sharp steps): each option's
+# auto default renders exactly as off, and an unknown mode is refused by name.
+@pytest.mark.parametrize("option", ["view_dependent", "depth_repair"])
+def test_auto_options_leave_the_sample_as_off(light_field, gt_cameras, option):
+    off = odibr.Renderer(light_field, views=gt_cameras, threads=1, **{option: "off"})
     auto = odibr.Renderer(light_field, views=gt_cameras, threads=1)
-    # The sample has no view-dependent surface: auto renders exactly as off.
     assert np.array_equal(off.render(gt_cameras[0])[0], auto.render(gt_cameras[0])[0])
-    with pytest.raises(ValueError, match="view_dependent"):
-        odibr.Renderer(light_field, view_dependent="sometimes")
+    with pytest.raises(ValueError, match=option):
+        odibr.Renderer(light_field, **{option: "sometimes"})
+
+
+def test_cubemap_faces(gt_cameras):
     faces = odibr.cubemap_faces(gt_cameras[0])
     assert [f.name for f in faces] == [gt_cameras[0].name + s
                                        for s in ("_px", "_nx", "_py", "_ny", "_pz", "_nz")]
-
-
-def test_depth_repair_leaves_exact_depth_alone(light_field, gt_cameras):
-    off = odibr.Renderer(light_field, views=gt_cameras, depth_repair="off", threads=1)
-    auto = odibr.Renderer(light_field, views=gt_cameras, threads=1)
-    # The sample's depth is exact: its steps are sharp, so auto repairs nothing.
-    assert np.array_equal(off.render(gt_cameras[0])[0], auto.render(gt_cameras[0])[0])
-    with pytest.raises(ValueError, match="depth_repair"):
-        odibr.Renderer(light_field, depth_repair="sometimes")

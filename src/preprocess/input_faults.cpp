@@ -78,27 +78,24 @@ void shiftRight(Image& depth) {
     }
 }
 
-void requireFinite(bool ok, const std::string& field, double value, const std::string& reason) {
-    if (!ok) throw Error("", field, std::to_string(value), reason);
+void require(bool ok, const std::string& field, const std::string& value,
+             const std::string& reason) {
+    if (!ok) throw Error("", field, value, reason);
 }
 
 }  // namespace
 
 void validate(const InputFaults& f) {
-    requireFinite(f.depth_blur_px >= 0 && f.depth_blur_px <= 64, "depth_blur_px", f.depth_blur_px,
-                  "expected 0 (none) to 64 pixels");
-    requireFinite(f.depth_noise >= 0 && f.depth_noise < 1, "depth_noise", f.depth_noise,
-                  "expected a relative standard deviation in [0, 1)");
-    requireFinite(f.color_noise >= 0 && f.color_noise <= 1, "color_noise", f.color_noise,
-                  "expected a fraction of full scale in [0, 1]");
-    if (f.depth_levels != 0 && (f.depth_levels < 2 || f.depth_levels > 65536)) {
-        throw Error("", "depth_levels", std::to_string(f.depth_levels),
-                    "expected 0 (none) or 2 to 65536 levels");
-    }
-    if (f.depth_shift_every < 0) {
-        throw Error("", "depth_shift_every", std::to_string(f.depth_shift_every),
-                    "expected 0 (none) or a camera count");
-    }
+    require(f.depth_blur_px >= 0 && f.depth_blur_px <= 64, "depth_blur_px",
+            std::to_string(f.depth_blur_px), "expected 0 (none) to 64 pixels");
+    require(f.depth_noise >= 0 && f.depth_noise < 1, "depth_noise", std::to_string(f.depth_noise),
+            "expected a relative standard deviation in [0, 1)");
+    require(f.color_noise >= 0 && f.color_noise <= 1, "color_noise", std::to_string(f.color_noise),
+            "expected a fraction of full scale in [0, 1]");
+    require(f.depth_levels == 0 || (f.depth_levels >= 2 && f.depth_levels <= 65536), "depth_levels",
+            std::to_string(f.depth_levels), "expected 0 (none) or 2 to 65536 levels");
+    require(f.depth_shift_every >= 0, "depth_shift_every", std::to_string(f.depth_shift_every),
+            "expected 0 (none) or a camera count");
 }
 
 void applyInputFaults(View& view, std::size_t index, std::size_t frame, const InputFaults& f) {

@@ -71,6 +71,12 @@ target_compile_options(odibr_lib PRIVATE $<$<CXX_COMPILER_ID:GNU>:-fno-semantic-
 # per-ray window loop (its comparisons); the values computed are the same.
 set_source_files_properties(src/window/disk_window.cpp PROPERTIES COMPILE_OPTIONS
                             $<$<CXX_COMPILER_ID:GNU,Clang>:-fno-trapping-math>)
+# Blender's side of `odibr blender`: found in the source tree by a build, beside the library
+# (share/odibr/blender) once installed.
+include(GNUInstallDirs)
+file(RELATIVE_PATH ODIBR_LIB_TO_DATA ${CMAKE_INSTALL_FULL_LIBDIR} ${CMAKE_INSTALL_FULL_DATADIR})
+set_source_files_properties(src/capture/blender_capture.cpp PROPERTIES COMPILE_DEFINITIONS
+  "ODIBR_BLENDER_SCRIPT_SOURCE=\"${PROJECT_SOURCE_DIR}/python/blender/odibr_blender.py\";ODIBR_LIB_TO_DATA=\"${ODIBR_LIB_TO_DATA}\"")
 # Optional: extension jobs share their views across MPI ranks when MPI is installed.
 find_package(MPI COMPONENTS CXX QUIET)
 if(MPI_CXX_FOUND)
@@ -119,6 +125,8 @@ install(TARGETS odibr_lib EXPORT odibrTargets
 install(TARGETS odibr RUNTIME DESTINATION ${CMAKE_INSTALL_BINDIR})
 install(DIRECTORY include/odibr DESTINATION ${CMAKE_INSTALL_INCLUDEDIR}
   FILES_MATCHING PATTERN "*.h")
+install(FILES python/blender/odibr_blender.py python/blender/example_scene.py
+  DESTINATION ${CMAKE_INSTALL_DATADIR}/odibr/blender)
 install(EXPORT odibrTargets NAMESPACE odibr:: DESTINATION ${ODIBR_INSTALL_CMAKEDIR})
 configure_package_config_file(cmake/odibrConfig.cmake.in
   ${CMAKE_BINARY_DIR}/odibrConfig.cmake INSTALL_DESTINATION ${ODIBR_INSTALL_CMAKEDIR})
@@ -138,8 +146,8 @@ set(CPACK_DEBIAN_FILE_NAME DEB-DEFAULT)
 set(CPACK_DEBIAN_PACKAGE_SHLIBDEPS ON)
 # A shlibs file, so that packages built against libodibr depend on this one.
 set(CPACK_DEBIAN_PACKAGE_GENERATE_SHLIBS ON)
-# The headers include Eigen; the command line does not need it.
-set(CPACK_DEBIAN_PACKAGE_RECOMMENDS libeigen3-dev)
+# The headers include Eigen, which the command line does not need; `odibr blender` runs Blender.
+set(CPACK_DEBIAN_PACKAGE_RECOMMENDS "libeigen3-dev, blender")
 include(CPack)
 
 

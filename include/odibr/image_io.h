@@ -30,6 +30,7 @@ struct StoredImage {
     Image image;            // integer samples scaled to [0, 1]; float samples as stored
     int bits = 0;           // bits per sample in the file
     bool is_float = false;  // float/half samples (EXR, float TIFF)
+    std::vector<std::string> channel_names;  // as the file names them ("R", "Layer.Depth.Z")
 };
 
 // Checks a header before the pixels are allocated and decoded; throws odibr::Error to refuse.

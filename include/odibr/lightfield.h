@@ -57,6 +57,9 @@ struct LightField {
                                                 const CameraEntry& entry, std::size_t frame = 0);
 [[nodiscard]] std::filesystem::path depthFileOf(const std::filesystem::path& dir,
                                                 const CameraEntry& entry, std::size_t frame = 0);
+// Refuses (odibr::Error naming `dir`) a camera name that cannot name files inside a folder: empty,
+// with a path separator, "." or "..", or with a '%' (it would read as a frame pattern).
+void checkCameraFileName(const std::filesystem::path& dir, const std::string& name);
 // A file name with its frame pattern (at most one %d or %0Nd, N <= 9) filled in; names
 // without one are returned as they are. Throws odibr::Error on any other % sequence.
 [[nodiscard]] std::string frameFileName(const std::string& pattern, std::size_t frame);

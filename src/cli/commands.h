@@ -23,5 +23,6 @@ Subcommand addExtend(CLI::App& app);
 Subcommand addPlay(CLI::App& app);
 Subcommand addAnalyze(CLI::App& app);
 Subcommand addConvert(CLI::App& app);
+Subcommand addBlender(CLI::App& app);
 
 }  // namespace odibr::cli

@@ -63,7 +63,7 @@ int main(int argc, char** argv) {
         odibr::cli::addInfo(app),     odibr::cli::addRender(app), odibr::cli::addEval(app),
         odibr::cli::addRig(app),      odibr::cli::addSynth(app),  odibr::cli::addLattice(app),
         odibr::cli::addCoverage(app), odibr::cli::addExtend(app), odibr::cli::addPlay(app),
-        odibr::cli::addAnalyze(app),  odibr::cli::addConvert(app)};
+        odibr::cli::addAnalyze(app),  odibr::cli::addConvert(app), odibr::cli::addBlender(app)};
     if (argc < 2) {
         std::cerr << app.help() << "\n";
         return 2;

@@ -167,6 +167,7 @@ StoredImage readImageFile(const fs::path& file, const std::string& field,
     StoredImage stored;
     stored.is_float = header.is_float;
     stored.bits = header.bits;
+    stored.channel_names = spec.channelnames;
     stored.image = Image(spec.width, spec.height, spec.nchannels);
     if (!input->read_image(0, 0, 0, spec.nchannels, OIIO::TypeDesc::FLOAT,
                            stored.image.pixels.data())) {

@@ -147,6 +147,17 @@ std::string frameFileName(const std::string& pattern, std::size_t frame) {
     return pattern.substr(0, at) + number + pattern.substr(end + 1);
 }
 
+void checkCameraFileName(const fs::path& dir, const std::string& name) {
+    if (name.empty() || fs::path(name).has_parent_path() || name == "." || name == ".." ||
+        name.find('\\') != std::string::npos) {
+        throw Error(dir.string(), "camera name", name, "not a plain file name");
+    }
+    if (name.find('%') != std::string::npos) {
+        throw Error(dir.string(), "camera name", name,
+                    "'%' would read as a frame pattern in its file names");
+    }
+}
+
 fs::path colorFileOf(const fs::path& dir, const CameraEntry& entry, std::size_t frame) {
     if (!entry.color_file.empty()) return dir / frameFileName(entry.color_file, frame);
     const std::string& n = entry.camera.name;

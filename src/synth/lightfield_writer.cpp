@@ -25,18 +25,8 @@ SynthStats writeSyntheticViews(const std::vector<SynthScene>& frames,
         throw Error(dir.string(), "poses", std::to_string(poses.size()) + " poses",
                     "expected one per frame (" + std::to_string(frames.size()) + ")");
     }
-    for (const Camera& camera : cameras) {
-        // Names become file names inside DIR (a camera file may hold any name).
-        const fs::path name(camera.name);
-        if (camera.name.empty() || name.has_parent_path() || camera.name == "." ||
-            camera.name == ".." || camera.name.find('\\') != std::string::npos) {
-            throw Error(dir.string(), "camera name", camera.name, "not a plain file name");
-        }
-        if (camera.name.find('%') != std::string::npos) {
-            throw Error(dir.string(), "camera name", camera.name,
-                        "'%' would read as a frame pattern in its file names");
-        }
-    }
+    // Names become file names inside DIR (a camera file may hold any name).
+    for (const Camera& camera : cameras) checkCameraFileName(dir, camera.name);
     const auto start = std::chrono::steady_clock::now();
     fs::create_directories(dir);
     SynthStats stats;

@@ -2,7 +2,8 @@
 # Installs the Debian 12 packages odibr builds and tests with. Idempotent: installs only
 # what is missing, and uses sudo only when not already root.
 #   install-deps.sh        what `make test`, `make test-asan` and `make test-tsan` need (gcc's
-#                          sanitizers; curl and xz for the oneTBB source test-tsan builds)
+#                          sanitizers; Blender for `odibr blender` and its tests; curl and xz
+#                          for the oneTBB source test-tsan builds)
 #   install-deps.sh fuzz   also clang and its libFuzzer runtime, for `make fuzz`
 #   install-deps.sh deb    also what `cpack -G DEB` runs (dpkg-shlibdeps, file)
 set -euo pipefail
@@ -14,6 +15,7 @@ packages=(
   libgtest-dev libgmock-dev libbenchmark-dev
   libopenmpi-dev openmpi-bin
   pybind11-dev python3-dev python3-numpy python3-pytest
+  blender
   curl xz-utils
 )
 case "${1:-}" in

@@ -96,27 +96,30 @@ json settingsJson(const BlenderCaptureOptions& o, const std::vector<ViewSet>& se
             {"cameras", cameras}};
 }
 
-void checkSameCapture(const fs::path& out, const json& settings) {
+// Refuses a folder whose capture was made with other settings; whether it holds one at all.
+bool holdsSameCapture(const fs::path& out, const json& settings) {
     const fs::path file = out / kSettingsFile;
     std::ifstream in(file);
-    if (!in) {
-        writeTextAtomically(file, settings.dump(1) + "\n");
-        return;
-    }
+    if (!in) return false;
     json held;
     try {
         held = json::parse(in);
     } catch (const json::exception& e) {
         throw Error(file.string(), "", "", std::string("not a capture's settings: ") + e.what());
     }
+    const auto brief = [](const json& value) {
+        const std::string text = value.dump();
+        return text.size() > 40 ? std::string("other cameras") : text;
+    };
     for (const auto& [key, value] : settings.items()) {
         if (!held.contains(key) || held[key] != value) {
-            const std::string was = held.contains(key) ? held[key].dump() : "nothing";
-            throw Error(file.string(), key, was.size() > 60 ? was.substr(0, 57) + "..." : was,
-                        "the folder holds a capture with other settings; give another out or "
-                        "remove the folder");
+            const std::string was = held.contains(key) ? brief(held[key]) : "none";
+            throw Error(file.string(), key, brief(value),
+                        "the folder holds a capture made with " + was +
+                            "; give another out or remove the folder");
         }
     }
+    return true;
 }
 
 // The channel of a multilayer EXR whose name ends in `suffix` ("Combined.R" of
@@ -278,8 +281,9 @@ BlenderCaptureStats captureWithBlender(
     }
     const ShardRange share = shardRange(o.shard, all.size());
 
-    fs::create_directories(o.out);
-    checkSameCapture(o.out, settingsJson(o, sets));
+    const json settings = settingsJson(o, sets);
+    // Written with the first camera finished, so that a run that fails first leaves nothing.
+    bool settings_written = holdsSameCapture(o.out, settings);
     BlenderCaptureStats stats;
     stats.items = share.last - share.first;
     std::vector<const Item*> todo;
@@ -293,6 +297,7 @@ BlenderCaptureStats captureWithBlender(
 
     if (!todo.empty()) {
         const fs::path work = o.out / ".blender";
+        const bool fresh = !fs::exists(o.out, ec);
         for (const ViewSet& set : sets) fs::create_directories(set.dir);
         fs::create_directories(work);
         const std::string suffix = uniqueSuffix();
@@ -335,6 +340,10 @@ BlenderCaptureStats captureWithBlender(
                 } else if (message->event == "rendered") {
                     const std::size_t index = message->fields.value("item", std::size_t(0));
                     if (index >= todo.size()) continue;
+                    if (!settings_written) {
+                        writeTextAtomically(o.out / kSettingsFile, settings.dump(1) + "\n");
+                        settings_written = true;
+                    }
                     writeViewFiles(raws[index], *todo[index], o);
                     const double seconds = message->fields.value("seconds", 0.0);
                     ++stats.rendered;
@@ -351,6 +360,9 @@ BlenderCaptureStats captureWithBlender(
         }
         log.close();
         fs::remove(job_file, ec);
+        if (error) fs::remove(log_file, ec);  // the message says it all
+        if (stats.rendered == 0 && fresh)
+            fs::remove_all(o.out, ec);
         if (error) {
             const json& f = error->fields;
             const std::string field = f.value("field", "");
@@ -368,6 +380,9 @@ BlenderCaptureStats captureWithBlender(
 
     stats.complete = std::all_of(all.begin(), all.end(), finished);
     if (stats.complete) {
+        // What killed runs left behind (their job, log and partial renders): nothing is left to
+        // render, so no share still needs it.
+        fs::remove_all(o.out / ".blender", ec);
         for (ViewSet& set : sets) writeCameraFile(set);
         stats.depth_near = sets.front().list.cameras.front().camera.depth_near;
         stats.depth_far = sets.front().list.cameras.front().camera.depth_far;

@@ -122,6 +122,9 @@ std::string flagOf(const std::string& field) {
         {"center", "--center"},
         {"tiles", "--tiles"},
         {"disk_pattern", "--debug disk-pattern"},
+        {"blender", "--blender"},
+        {"samples", "--samples"},
+        {"background_depth", "--background"},
     };
     const auto it = flags.find(field);
     return it == flags.end() ? field : it->second;

@@ -52,7 +52,7 @@ set(consumer ${consumer_build}/consumer)
 if(EXISTS ${consumer_build}/${CONFIG}/consumer)  # multi-config generators
   set(consumer ${consumer_build}/${CONFIG}/consumer)
 endif()
-run("consumer" ${consumer} ${SOURCE_DIR}/data/classroom_front)
+run("consumer" ${consumer} ${SOURCE_DIR}/data/classroom_front ${prefix})
 
 if(PYTHON)
   # Only the prefix on the path: no PYTHONPATH from the caller, no user site.

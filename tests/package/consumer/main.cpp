@@ -1,11 +1,13 @@
 // Renders the first ground-truth view of a light field through the installed library and
-// checks the film against the ground truth: exits 0 when holes < 1 % and PSNR > 30 dB.
-//   consumer LIGHT_FIELD_DIR   (the ground truth in LIGHT_FIELD_DIR/gt)
+// checks the film against the ground truth: exits 0 when holes < 1 % and PSNR > 30 dB, and
+// when the library finds Blender's side of `odibr blender` installed beside it in PREFIX.
+//   consumer LIGHT_FIELD_DIR PREFIX   (the ground truth in LIGHT_FIELD_DIR/gt)
 #include <cstdio>
 #include <exception>
 #include <filesystem>
 #include <memory>
 
+#include "odibr/blender_capture.h"
 #include "odibr/camera_json.h"
 #include "odibr/image_io.h"
 #include "odibr/lightfield.h"
@@ -13,8 +15,8 @@
 #include "odibr/render.h"
 
 int main(int argc, char** argv) {
-    if (argc != 2) {
-        std::fprintf(stderr, "usage: %s LIGHT_FIELD_DIR\n", argv[0]);
+    if (argc != 3) {
+        std::fprintf(stderr, "usage: %s LIGHT_FIELD_DIR PREFIX\n", argv[0]);
         return 2;
     }
     try {
@@ -36,7 +38,13 @@ int main(int argc, char** argv) {
         std::printf("%s: %dx%d, %zu inputs, holes %.3f %%, PSNR %.2f dB\n",
                     view.camera.name.c_str(), film.width(), film.height(),
                     light_field->views.size(), 100 * holes, psnr);
-        return holes < 0.01 && psnr > 30 ? 0 : 1;
+        const std::filesystem::path script = odibr::installedBlenderScript();
+        const std::filesystem::path prefix = std::filesystem::canonical(argv[2]);
+        const bool installed =
+            std::filesystem::exists(script) &&
+            std::filesystem::canonical(script).string().rfind(prefix.string() + "/", 0) == 0;
+        std::printf("Blender's side: %s\n", script.c_str());
+        return holes < 0.01 && psnr > 30 && installed ? 0 : 1;
     } catch (const std::exception& e) {
         std::fprintf(stderr, "consumer: %s\n", e.what());
         return 1;

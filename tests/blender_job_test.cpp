@@ -113,7 +113,7 @@ TEST_F(BlenderJob, RefusesTheFolderOfAnotherCapture) {
     EXPECT_EQ(again.exit_code, 2);
     EXPECT_NE(again.err.find("blender_capture.json"), std::string::npos) << again.err;
     EXPECT_NE(again.err.find("samples"), std::string::npos) << again.err;
-    EXPECT_NE(again.err.find("other settings"), std::string::npos) << again.err;
+    EXPECT_NE(again.err.find("holds a capture made with 4"), std::string::npos) << again.err;
 }
 
 TEST_F(BlenderJob, SaysWhatIsWrongInOneLine) {

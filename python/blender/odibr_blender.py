@@ -64,6 +64,10 @@ def configure(scene, samples, seed):
     scene.render.pixel_aspect_y = 1
     scene.render.use_border = False
     scene.render.film_transparent = False
+    # The passes as Cycles rendered them: no compositor or sequencer on top, one view.
+    scene.render.use_compositing = False
+    scene.render.use_sequencer = False
+    scene.render.use_multiview = False
     scene.render.use_persistent_data = True  # the scene's BVH is built once for every camera
     scene.render.use_file_extension = False
     settings = scene.render.image_settings

@@ -10,6 +10,7 @@
 #include "odibr/camera_json.h"
 #include "odibr/image_io.h"
 #include "odibr/lightfield.h"
+#include "odibr/metrics.h"
 #include "test_support.h"
 
 namespace odibr {
@@ -147,6 +148,42 @@ TEST_F(BlenderJob, SaysWhatIsWrongInOneLine) {
                 "give the rig: --rig SPEC or --cameras FILE");
     expectError(capture(dir / "e6", "--background far"),
                 "--background = far: expected invalid or a distance");
+}
+
+// A scene modelled in centimetres (unit scale 0.01) is the same light field in metres.
+TEST_F(BlenderJob, SceneUnitsBecomeMetres) {
+    const fs::path& dir = s_dir->path();
+    const fs::path scene = dir / "centimetres.blend";
+    const fs::path script = fs::path(ODIBR_SOURCE_DIR) / "python" / "blender" / "example_scene.py";
+    ASSERT_EQ(std::system(("blender -b --factory-startup --python-exit-code 3 --python " +
+                           script.string() + " -- " + scene.string() +
+                           " --animate --unit 0.01 > /dev/null 2>&1")
+                              .c_str()),
+              0);
+    const fs::path out = dir / "centimetres";
+    const auto r = test::runOdibr("blender " + scene.string() + " --out " + out.string() +
+                                  " --rig plane:3:2:0.2 --res 32 --samples 4 --gt centre");
+    ASSERT_EQ(r.exit_code, 0) << r.err;
+    const CameraList metres = readCameraList(whole() / "cameras.json");
+    const CameraList centimetres = readCameraList(out / "cameras.json");
+    ASSERT_EQ(metres.cameras.size(), centimetres.cameras.size());
+    EXPECT_NEAR(centimetres.cameras[0].camera.depth_near, metres.cameras[0].camera.depth_near,
+                1e-5 * metres.cameras[0].camera.depth_near);
+    EXPECT_NEAR(centimetres.cameras[0].camera.depth_far, metres.cameras[0].camera.depth_far,
+                1e-5 * metres.cameras[0].camera.depth_far);
+    for (std::size_t i = 0; i < metres.cameras.size(); ++i) {
+        const Image a = readImageFile(depthFileOf(whole(), metres.cameras[i])).image;
+        const Image b = readImageFile(depthFileOf(out, centimetres.cameras[i])).image;
+        ASSERT_EQ(a.pixels.size(), b.pixels.size());
+        float worst = 0;
+        for (std::size_t p = 0; p < a.pixels.size(); ++p) {
+            worst = std::max(worst, std::abs(a.pixels[p] - b.pixels[p]) / a.pixels[p]);
+        }
+        EXPECT_LT(worst, 1e-5f) << metres.cameras[i].camera.name;
+        const Image ca = readImageFile(colorFileOf(whole(), metres.cameras[i])).image;
+        const Image cb = readImageFile(colorFileOf(out, centimetres.cameras[i])).image;
+        EXPECT_GT(psnr8(ca, cb), 50.0) << metres.cameras[i].camera.name;
+    }
 }
 
 // An equirectangular camera above the room's ceiling: its upper half sees the sky, which has no

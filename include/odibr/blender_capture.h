@@ -11,8 +11,8 @@
 // Depth_range.
 //
 // World axes are Blender's (X, Y, Z with Z up, which odibr reads as MPEG's X forward, Y left,
-// Z up); a Blender camera looks down its −Z with +Y up, where odibr's camera frame looks down
-// +z with y down.
+// Z up), lengths in metres (a scene's units are scaled by its unit scale); a Blender camera looks
+// down its −Z with +Y up, where odibr's camera frame looks down +z with y down.
 //
 // The work is resumable and shardable: each camera's files are written atomically and a camera
 // whose files exist is not rendered again, so a killed run resumes where it stopped and the

@@ -1,11 +1,12 @@
 """A small scripted Blender scene for `odibr blender`: a closed room around the origin (where
 odibr's rigs are centred) with a textured cube, a slanted plane and a sphere.
 
-    blender -b --factory-startup --python example_scene.py -- SCENE.blend [--animate]
+    blender -b --factory-startup --python example_scene.py -- SCENE.blend [--animate] [--unit M]
 
 Writes SCENE.blend, and beside it SCENE.planes.json: the exact planes of the scene (object index,
-a point and the unit normal in world coordinates, MPEG axes: X forward, Y left, Z up), which the
-tests compare depth maps with. --animate moves the sphere over frames 1-10.
+a point and the unit normal in world coordinates in metres, MPEG axes: X forward, Y left, Z up),
+which the tests compare depth maps with. --animate moves the sphere over frames 1-10; --unit M
+builds the same scene in Blender units of M metres (0.01: centimetres).
 
 Lighting is two point lamps with sharp shadows and no bounce light, so that few samples give a
 clean image (the pixel filter's anti-aliasing is all that is left to sample). The sky outside
@@ -33,7 +34,12 @@ def material(name, build, moving=False):
     if moving:
         vector = nodes.new("ShaderNodeTexCoord").outputs["Object"]
     else:
-        vector = nodes.new("ShaderNodeNewGeometry").outputs["Position"]
+        # The world position in metres, whatever the scene's unit.
+        metres = nodes.new("ShaderNodeVectorMath")
+        metres.operation = "SCALE"
+        metres.inputs["Scale"].default_value = bpy.context.scene.unit_settings.scale_length
+        links.new(nodes.new("ShaderNodeNewGeometry").outputs["Position"], metres.inputs[0])
+        vector = metres.outputs["Vector"]
     colour = build(nodes, links, vector)
     links.new(colour, bsdf.inputs["Base Color"])
     return mat
@@ -100,9 +106,30 @@ def plane_record(obj):
             "normal": list(normal)}
 
 
-def build_scene(animate):
+def in_units(scene, metres_per_unit):
+    """The scene built in metres, moved to units of metres_per_unit: the same scene to a camera
+    given in metres, as odibr places it."""
+    scene.unit_settings.system = "METRIC"
+    scene.unit_settings.scale_length = metres_per_unit
+    for obj in scene.objects:
+        obj.location /= metres_per_unit
+        obj.scale /= metres_per_unit
+        if obj.type == "LIGHT":  # irradiance falls with the squared distance in units
+            obj.data.energy /= metres_per_unit ** 2
+        if obj.animation_data and obj.animation_data.action:
+            for curve in obj.animation_data.action.fcurves:
+                if curve.data_path != "location":
+                    continue
+                for key in curve.keyframe_points:
+                    key.co[1] /= metres_per_unit
+                    key.handle_left[1] /= metres_per_unit
+                    key.handle_right[1] /= metres_per_unit
+
+
+def build_scene(animate, metres_per_unit):
     bpy.ops.wm.read_factory_settings(use_empty=True)
     scene = bpy.context.scene
+    scene.unit_settings.scale_length = metres_per_unit  # read by the materials
     scene.render.engine = "CYCLES"
     scene.cycles.max_bounces = 0
     scene.view_settings.view_transform = "Standard"
@@ -162,15 +189,20 @@ def build_scene(animate):
     links.new(sky.outputs["Background"], mix.inputs[2])
     links.new(mix.outputs["Shader"], nodes["World Output"].inputs["Surface"])
     scene.world = world
-    return [plane_record(p) for p in planes]
+    records = [plane_record(p) for p in planes]
+    if metres_per_unit != 1:
+        in_units(scene, metres_per_unit)
+    return records
 
 
 def main():
     args = sys.argv[sys.argv.index("--") + 1:] if "--" in sys.argv else []
     if not args:
-        sys.exit("usage: blender -b --python example_scene.py -- SCENE.blend [--animate]")
+        sys.exit("usage: blender -b --python example_scene.py -- SCENE.blend [--animate] "
+                 "[--unit METRES]")
     out = os.path.abspath(args[0])
-    planes = build_scene("--animate" in args[1:])
+    unit = float(args[args.index("--unit") + 1]) if "--unit" in args else 1.0
+    planes = build_scene("--animate" in args[1:], unit)
     bpy.ops.wm.save_as_mainfile(filepath=out)
     with open(os.path.splitext(out)[0] + ".planes.json", "w") as f:
         json.dump({"planes": planes}, f, indent=1)

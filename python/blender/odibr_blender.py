@@ -3,9 +3,10 @@
 Run by odibr as
     blender -b --factory-startup --python-exit-code 3 --python odibr_blender.py -- JOB.json
 
-JOB.json (written by odibr, see src/capture/blender_job.cpp) names the scene, the render settings
-and one item per camera and frame: the Blender camera (already in Blender's conventions) and the
-multilayer EXR to write. Each EXR holds the linear colour (Combined), the Cycles Z pass, the
+JOB.json (written by odibr, see src/capture/blender_capture.cpp) names the scene, the render
+settings and one item per camera and frame: the Blender camera (already in Blender's conventions,
+in metres) and the multilayer EXR to write. The passes are in the scene's units; odibr scales
+their depth by the metres per unit that the "ready" message states. Each EXR holds the linear colour (Combined), the Cycles Z pass, the
 world position and the object index; odibr turns them into the light field's files.
 
 Data passes (Z, position, index) come from the pixel centre's sample, colour from every sample
@@ -91,14 +92,23 @@ def odibr_camera(scene):
     return obj
 
 
+def metres_per_unit(scene):
+    """odibr works in metres; a scene's Blender units are unit_settings.scale_length metres."""
+    return scene.unit_settings.scale_length if scene.unit_settings.system != "NONE" else 1.0
+
+
 def apply_camera(scene, obj, spec):
-    """Puts a camera of the job (Blender's conventions, see blender_camera.cpp) on obj."""
+    """Puts a camera of the job (Blender's conventions, see blender_camera.cpp, in metres) on
+    obj, in the scene's units."""
     cam = obj.data
-    obj.matrix_world = Matrix([spec["matrix_world"][r * 4:r * 4 + 4] for r in range(4)])
+    scale = metres_per_unit(scene)
+    matrix = Matrix([spec["matrix_world"][r * 4:r * 4 + 4] for r in range(4)])
+    matrix.translation /= scale
+    obj.matrix_world = matrix
     scene.render.resolution_x = spec["width"]
     scene.render.resolution_y = spec["height"]
-    cam.clip_start = spec["clip_start"]
-    cam.clip_end = spec["clip_end"]
+    cam.clip_start = spec["clip_start"] / scale
+    cam.clip_end = spec["clip_end"] / scale
     cam.dof.use_dof = False
     # Cycles shifts a panorama's image too: a shift left by a perspective camera would stay.
     cam.sensor_fit = "HORIZONTAL"
@@ -127,8 +137,7 @@ def main():
     scene = open_scene(job["scene"])
     configure(scene, job["samples"], job["seed"])
     obj = odibr_camera(scene)
-    tell("ready", blender=bpy.app.version_string, frame_start=scene.frame_start,
-         frame_end=scene.frame_end)
+    tell("ready", blender=bpy.app.version_string, metres_per_unit=metres_per_unit(scene))
     for index, item in enumerate(job["items"]):
         start = time.monotonic()
         scene.frame_set(item["frame"])

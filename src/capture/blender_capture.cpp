@@ -136,7 +136,8 @@ int channelOf(const StoredImage& stored, const std::string& suffix, const fs::pa
 }
 
 // Colour and depth of a camera from Blender's multilayer EXR.
-void writeViewFiles(const fs::path& raw, const Item& item, const BlenderCaptureOptions& o) {
+void writeViewFiles(const fs::path& raw, const Item& item, const BlenderCaptureOptions& o,
+                    double metres_per_unit) {
     const StoredImage stored = readImageFile(raw, "Blender's render");
     const Image& in = stored.image;
     const Camera& camera = item.entry().camera;
@@ -156,7 +157,9 @@ void writeViewFiles(const fs::path& raw, const Item& item, const BlenderCaptureO
             const float* sample = &in.pixels[p * std::size_t(in.channels)];
             for (int c = 0; c < 3; ++c) colour.pixels[p * 3 + std::size_t(c)] = sample[rgb[c]];
             float d = sample[z];
-            if (!(d < kBackgroundZ)) {
+            if (d < kBackgroundZ) {
+                d = float(d * metres_per_unit);
+            } else {
                 // A sphere of radius D around the camera: planar z = D · cos(angle to the axis).
                 const Vec2d px(x + 0.5, y + 0.5);
                 d = o.background_depth <= 0 ? 0.0f
@@ -324,6 +327,7 @@ BlenderCaptureStats captureWithBlender(
                                            "--", job_file.string()});
         std::ofstream log(log_file);
         std::optional<BlenderMessage> error;
+        double metres_per_unit = 1;
         int status = 0;
         {
             ChildProcess child(*blender, arguments);
@@ -335,6 +339,7 @@ BlenderCaptureStats captureWithBlender(
                 }
                 if (message->event == "ready") {
                     stats.blender_version = message->fields.value("blender", "");
+                    metres_per_unit = message->fields.value("metres_per_unit", 1.0);
                 } else if (message->event == "error") {
                     error = message;
                 } else if (message->event == "rendered") {
@@ -344,7 +349,7 @@ BlenderCaptureStats captureWithBlender(
                         writeTextAtomically(o.out / kSettingsFile, settings.dump(1) + "\n");
                         settings_written = true;
                     }
-                    writeViewFiles(raws[index], *todo[index], o);
+                    writeViewFiles(raws[index], *todo[index], o, metres_per_unit);
                     const double seconds = message->fields.value("seconds", 0.0);
                     ++stats.rendered;
                     stats.blender_seconds += seconds;
@@ -361,8 +366,7 @@ BlenderCaptureStats captureWithBlender(
         log.close();
         fs::remove(job_file, ec);
         if (error) fs::remove(log_file, ec);  // the message says it all
-        if (stats.rendered == 0 && fresh)
-            fs::remove_all(o.out, ec);
+        if (stats.rendered == 0 && fresh) fs::remove_all(o.out, ec);
         if (error) {
             const json& f = error->fields;
             const std::string field = f.value("field", "");

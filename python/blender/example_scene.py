@@ -56,11 +56,13 @@ def checker(scale, a, b):
     return build
 
 
-def noise(scale, a, b):
+def ramped(node_type, scale, a, b, **inputs):
+    """A texture's factor mapped from colour a to colour b."""
     def build(nodes, links, vector):
-        tex = nodes.new("ShaderNodeTexNoise")
+        tex = nodes.new(node_type)
         tex.inputs["Scale"].default_value = scale
-        tex.inputs["Detail"].default_value = 4
+        for name, value in inputs.items():
+            tex.inputs[name].default_value = value
         ramp = nodes.new("ShaderNodeValToRGB")
         ramp.color_ramp.elements[0].color = (*a, 1)
         ramp.color_ramp.elements[1].color = (*b, 1)
@@ -68,19 +70,14 @@ def noise(scale, a, b):
         links.new(tex.outputs["Fac"], ramp.inputs["Fac"])
         return ramp.outputs["Color"]
     return build
+
+
+def noise(scale, a, b):
+    return ramped("ShaderNodeTexNoise", scale, a, b, Detail=4)
 
 
 def stripes(scale, a, b):
-    def build(nodes, links, vector):
-        tex = nodes.new("ShaderNodeTexWave")
-        tex.inputs["Scale"].default_value = scale
-        ramp = nodes.new("ShaderNodeValToRGB")
-        ramp.color_ramp.elements[0].color = (*a, 1)
-        ramp.color_ramp.elements[1].color = (*b, 1)
-        links.new(vector, tex.inputs["Vector"])
-        links.new(tex.outputs["Fac"], ramp.inputs["Fac"])
-        return ramp.outputs["Color"]
-    return build
+    return ramped("ShaderNodeTexWave", scale, a, b)
 
 
 def add(obj, mat, index):

@@ -27,15 +27,24 @@ TSAN_TESTS ?= Surfels|RayRenderer|Renderers|ForwardWarper|Gather|SceneCache|Dete
 # Left out of it: the largest scenes (42 inputs of 256²), which run the same code for minutes.
 TSAN_EXCLUDE ?= ThinStructures|Classroom
 
-.PHONY: all deps configure build test test-asan test-tsan fuzz demo demo-video bench bench-results format clean
+.PHONY: all deps configure configure-demo build test test-asan test-tsan fuzz demo demo-video bench bench-results format clean
 
 all: build
 
 deps:
 	@./scripts/install-deps.sh
 
+# Everything: the library, odibr, the tests, the benchmarks and the Python module.
 configure: deps
-	@cmake -S . -B $(BUILD) -G Ninja -DCMAKE_BUILD_TYPE=Release > /dev/null
+	@cmake -S . -B $(BUILD) -G Ninja -DCMAKE_BUILD_TYPE=Release -DODIBR_BUILD_TESTS=ON \
+	  -DODIBR_BUILD_BENCH=ON -DODIBR_BUILD_PYTHON=ON > /dev/null
+
+# The demo needs the odibr binary alone: neither the packages of the tests, benchmarks and
+# Python module (Blender among them) nor their configuration. `make test` turns them back on.
+configure-demo:
+	@./scripts/install-deps.sh demo
+	@cmake -S . -B $(BUILD) -G Ninja -DCMAKE_BUILD_TYPE=Release -DODIBR_BUILD_TESTS=OFF \
+	  -DODIBR_BUILD_BENCH=OFF -DODIBR_BUILD_PYTHON=OFF > /dev/null
 
 build: configure
 	@cmake --build $(BUILD) -j $(JOBS)
@@ -66,13 +75,12 @@ fuzz:
 	@cmake --build $(FUZZ_BUILD) -j $(JOBS) --target odibr_fuzz_targets
 	@./fuzz/run.sh $(FUZZ_BUILD) $(FUZZ_SECONDS)
 
-# The demo needs the odibr binary alone, not the tests, benchmarks or Python module.
-demo: configure
+demo: configure-demo
 	@echo "odibr: building the odibr binary ($(BUILD)/odibr; make test builds the rest)"
 	@cmake --build $(BUILD) -j $(JOBS) --target odibr
 	@./scripts/demo.sh $(BUILD)
 
-demo-video: configure
+demo-video: configure-demo
 	@echo "odibr: building the odibr binary ($(BUILD)/odibr; make test builds the rest)"
 	@cmake --build $(BUILD) -j $(JOBS) --target odibr
 	@./scripts/demo_video.sh $(BUILD)

@@ -4,6 +4,7 @@
 #   install-deps.sh        what `make test`, `make test-asan` and `make test-tsan` need (gcc's
 #                          sanitizers; Blender for `odibr blender` and its tests; curl and xz
 #                          for the oneTBB source test-tsan builds)
+#   install-deps.sh demo   what the odibr binary alone builds with (`make demo`)
 #   install-deps.sh fuzz   also clang and its libFuzzer runtime, for `make fuzz`
 #   install-deps.sh deb    also what `cpack -G DEB` runs (dpkg-shlibdeps, file)
 set -euo pipefail
@@ -12,15 +13,20 @@ packages=(
   build-essential cmake ninja-build pkg-config
   libembree-dev libopenimageio-dev openimageio-tools libopenexr-dev libtbb-dev
   libeigen3-dev nlohmann-json3-dev libcli11-dev
-  libgtest-dev libgmock-dev libbenchmark-dev
   libopenmpi-dev openmpi-bin
+)
+# The tests, benchmarks and Python module, and what the tests run.
+test_packages=(
+  libgtest-dev libgmock-dev libbenchmark-dev
   pybind11-dev python3-dev python3-numpy python3-pytest
   blender
   curl xz-utils
 )
 case "${1:-}" in
-  fuzz) packages+=(clang libclang-rt-dev) ;;
-  deb) packages+=(dpkg-dev file) ;;
+  demo) ;;
+  fuzz) packages+=("${test_packages[@]}" clang libclang-rt-dev) ;;
+  deb) packages+=("${test_packages[@]}" dpkg-dev file) ;;
+  *) packages+=("${test_packages[@]}") ;;
 esac
 
 missing=()

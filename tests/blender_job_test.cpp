@@ -90,6 +90,10 @@ TEST_F(BlenderJob, AKilledRunResumesWithoutRenderingFinishedCameras) {
     const std::size_t done = depthFilesIn(out);
     ASSERT_GE(done, 3u);
     ASSERT_LT(done, 6u);
+    // What a kill in the middle of writing a file leaves (it may or may not have happened here).
+    test::writeText(out / ".v000_color.tmp-lost_host-1-0.png", "partial");
+    fs::create_directories(out / "gt");
+    test::writeText(out / "gt" / ".A_front_depth.tmp-lost_host-1-0.exr", "partial");
     const std::string rerun = "blender " + s_scene.string() + " --out " + out.string() +
                               " --rig plane:3:2:0.2 --res 32 --samples 4 --gt centre";
     const auto resumed = test::runOdibr(rerun);

@@ -4,6 +4,7 @@
 
 #include <filesystem>
 #include <functional>
+#include <set>
 #include <string>
 
 namespace odibr {
@@ -19,5 +20,10 @@ void writeAtomically(const std::filesystem::path& target,
                      const std::function<void(const std::filesystem::path& temporary)>& write);
 
 void writeTextAtomically(const std::filesystem::path& target, const std::string& text);
+
+// Removes the temporaries in `dir` that temporaryFor() named for targets with these stems: what
+// a writer killed hard (SIGKILL, a lost machine) leaves behind. Only for a folder whose writers
+// of those targets have all ended.
+void removeTemporariesOf(const std::filesystem::path& dir, const std::set<std::string>& stems);
 
 }  // namespace odibr

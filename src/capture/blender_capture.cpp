@@ -12,6 +12,7 @@
 #include <fstream>
 #include <limits>
 #include <nlohmann/json.hpp>
+#include <set>
 
 #include "child_process.h"
 #include "odibr/atomic_file.h"
@@ -72,6 +73,18 @@ ViewSet viewSetOf(const BlenderCaptureOptions& o, const std::vector<Camera>& cam
         set.list.cameras.push_back(entry);
     }
     return set;
+}
+
+// The stems of a set's colour and depth files (atomic_file.h names their temporaries by them).
+std::set<std::string> stemsOf(const ViewSet& set) {
+    std::set<std::string> stems;
+    for (const CameraEntry& entry : set.list.cameras) {
+        for (std::size_t k = 0; k < std::size_t(set.list.frames); ++k) {
+            stems.insert(colorFileOf(set.dir, entry, k).stem().string());
+            stems.insert(depthFileOf(set.dir, entry, k).stem().string());
+        }
+    }
+    return stems;
 }
 
 bool finished(const Item& item) {
@@ -384,9 +397,10 @@ BlenderCaptureStats captureWithBlender(
 
     stats.complete = std::all_of(all.begin(), all.end(), finished);
     if (stats.complete) {
-        // What killed runs left behind (their job, log and partial renders): nothing is left to
-        // render, so no share still needs it.
+        // What killed runs left behind (their job, log and partial renders, the temporaries of
+        // files they were writing): nothing is left to render, so no share still needs it.
         fs::remove_all(o.out / ".blender", ec);
+        for (const ViewSet& set : sets) removeTemporariesOf(set.dir, stemsOf(set));
         for (ViewSet& set : sets) writeCameraFile(set);
         stats.depth_near = sets.front().list.cameras.front().camera.depth_near;
         stats.depth_far = sets.front().list.cameras.front().camera.depth_far;

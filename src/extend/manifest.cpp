@@ -99,7 +99,6 @@ void Manifest::write() const {
 
 void removeStaleTemporaries(const fs::path& dir, const std::vector<std::string>& views,
                             const std::string& manifest_name) {
-    // Temporaries are named ".<stem>.tmp-<host>-<pid>-<n><extension>" (atomic_file.h).
     std::set<std::string> stems = {fs::path(manifest_name).stem().string()};
     for (const std::string& view : views) {
         const FilmFiles files = filmFilesOf(view);
@@ -107,14 +106,7 @@ void removeStaleTemporaries(const fs::path& dir, const std::vector<std::string>&
             stems.insert(fs::path(*f).stem().string());
         }
     }
-    std::vector<fs::path> stale;
-    for (const auto& item : fs::directory_iterator(dir)) {
-        const std::string name = item.path().filename().string();
-        const auto tmp = name.find(".tmp-");
-        if (name.empty() || name[0] != '.' || tmp == std::string::npos) continue;
-        if (stems.count(name.substr(1, tmp - 1))) stale.push_back(item.path());
-    }
-    for (const fs::path& file : stale) fs::remove(file);
+    removeTemporariesOf(dir, stems);
 }
 
 }  // namespace odibr

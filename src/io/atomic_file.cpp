@@ -48,4 +48,15 @@ void writeTextAtomically(const fs::path& target, const std::string& text) {
     });
 }
 
+void removeTemporariesOf(const fs::path& dir, const std::set<std::string>& stems) {
+    std::error_code ignored;
+    for (const auto& item : fs::directory_iterator(dir, ignored)) {
+        // ".<stem>.tmp-<host>-<pid>-<n><extension>", the host without dots.
+        const std::string name = item.path().filename().string();
+        const auto tmp = name.rfind(".tmp-");
+        if (name.empty() || name[0] != '.' || tmp == std::string::npos) continue;
+        if (stems.count(name.substr(1, tmp - 1))) fs::remove(item.path(), ignored);
+    }
+}
+
 }  // namespace odibr

@@ -108,15 +108,4 @@ Film readPart(const fs::path& file, int width, int height) {
     return tile;
 }
 
-void removePartTemporaries(const fs::path& folder, const std::set<std::string>& parts) {
-    std::error_code ignored;
-    for (const auto& item : fs::directory_iterator(folder, ignored)) {
-        // .<part>.tmp-<host>-<pid>-<n>.exr (atomic_file.h)
-        const std::string name = item.path().filename().string();
-        const auto tmp = name.rfind(".tmp-");
-        if (name.empty() || name[0] != '.' || tmp == std::string::npos) continue;
-        if (parts.count(name.substr(1, tmp - 1))) fs::remove(item.path(), ignored);
-    }
-}
-
 }  // namespace odibr

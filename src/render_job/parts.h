@@ -4,7 +4,6 @@
 // atomically.
 
 #include <filesystem>
-#include <set>
 #include <string>
 
 #include "odibr/film.h"
@@ -22,9 +21,5 @@ void writePart(const std::filesystem::path& file, const Film& tile);
 [[nodiscard]] Film readPart(const std::filesystem::path& file, int width, int height);
 // The same check from the file's header alone, without decoding its pixels.
 void checkPart(const std::filesystem::path& file, int width, int height);
-
-// Removes what a killed process left in `folder` while writing these parts (named without
-// extension): the temporaries of their atomic writes. No other process writes them.
-void removePartTemporaries(const std::filesystem::path& folder, const std::set<std::string>& parts);
 
 }  // namespace odibr

@@ -136,7 +136,8 @@ Prepared prepareFolder(const PlannedRenderJob& job, const fs::path& dir, const S
         prepared.pending.push_back(i);
         names.insert(job.partName(i));
     }
-    removePartTemporaries(parts, names);
+    // What a killed process left while writing these parts; no other process writes them.
+    removeTemporariesOf(parts, names);
     return prepared;
 }
 

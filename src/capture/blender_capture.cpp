@@ -242,6 +242,85 @@ std::string uniqueSuffix() {
     return std::string(host) + "-" + std::to_string(::getpid());
 }
 
+// The files of one Blender run in OUT/.blender: its job, its log and a render per item.
+struct BlenderJobFiles {
+    fs::path job, log;
+    std::vector<fs::path> renders;
+};
+
+BlenderJobFiles writeBlenderJob(const BlenderCaptureOptions& o,
+                                const std::vector<const Item*>& todo) {
+    const fs::path work = o.out / ".blender";
+    fs::create_directories(work);
+    const std::string suffix = uniqueSuffix();
+    BlenderJobFiles files{
+        work / ("job-" + suffix + ".json"), work / ("blender-" + suffix + ".log"), {}};
+    json items = json::array();
+    for (const Item* item : todo) {
+        files.renders.push_back(work / ((item->set->label.empty() ? "rig-" : "gt-") +
+                                        item->entry().camera.name + "-" +
+                                        std::to_string(item->frame) + ".exr"));
+        items.push_back({{"frame", o.frame_start + int(item->frame)},
+                         {"output", fs::absolute(files.renders.back()).string()},
+                         {"camera", json::parse(blenderCameraJson(item->entry().camera))}});
+    }
+    writeTextAtomically(files.job, json{{"scene", fs::absolute(o.scene).string()},
+                                        {"samples", o.samples},
+                                        {"seed", o.seed},
+                                        {"items", items}}
+                                       .dump());
+    return files;
+}
+
+struct BlenderOutcome {
+    std::optional<BlenderMessage> error;  // what the script refused
+    int status = 0;                       // Blender's exit status
+};
+
+// Runs Blender on the job; each camera it reports rendered becomes its files at once (after
+// `first_finished`, called once), counted in `stats`. Blender's own output goes to the log.
+BlenderOutcome runBlender(const fs::path& blender, const fs::path& script,
+                          const BlenderCaptureOptions& o, const BlenderJobFiles& job,
+                          const std::vector<const Item*>& todo,
+                          const std::function<void()>& first_finished,
+                          const std::function<void(const CaptureProgress&)>& progress,
+                          BlenderCaptureStats& stats) {
+    std::vector<std::string> arguments = {"-b", "--factory-startup"};
+    if (o.threads > 0) arguments.insert(arguments.end(), {"-t", std::to_string(o.threads)});
+    arguments.insert(arguments.end(), {"--python-exit-code", "3", "--python", script.string(), "--",
+                                       job.job.string()});
+    std::ofstream log(job.log);
+    BlenderOutcome outcome;
+    double metres_per_unit = 1;
+    ChildProcess child(blender, arguments);
+    while (const auto line = child.nextLine()) {
+        const auto message = messageOf(*line);
+        if (!message) {
+            log << *line << '\n';
+        } else if (message->event == "ready") {
+            stats.blender_version = message->fields.value("blender", "");
+            metres_per_unit = message->fields.value("metres_per_unit", 1.0);
+        } else if (message->event == "error") {
+            outcome.error = message;
+        } else if (message->event == "rendered") {
+            const std::size_t index = message->fields.value("item", std::size_t(0));
+            if (index >= todo.size()) continue;
+            if (stats.rendered == 0) first_finished();
+            writeViewFiles(job.renders[index], *todo[index], o, metres_per_unit);
+            const double seconds = message->fields.value("seconds", 0.0);
+            ++stats.rendered;
+            stats.blender_seconds += seconds;
+            if (progress) {
+                const double mean = stats.blender_seconds / double(stats.rendered);
+                progress({todo[index]->name(), todo[index]->frame, stats.rendered, todo.size(),
+                          seconds, mean * double(todo.size() - stats.rendered)});
+            }
+        }
+    }
+    outcome.status = child.wait();
+    return outcome;
+}
+
 }  // namespace
 
 fs::path installedBlenderScript() {
@@ -256,10 +335,12 @@ fs::path installedBlenderScript() {
     return ODIBR_BLENDER_SCRIPT_SOURCE;
 }
 
-BlenderCaptureStats captureWithBlender(
-    const BlenderCaptureOptions& o, const std::function<void(const CaptureProgress&)>& progress) {
-    const auto start = std::chrono::steady_clock::now();
-    // Everything that can fail on bad input is checked before anything is written.
+// Blender and odibr's script for it, once the options are known to be sound.
+struct BlenderPrograms {
+    fs::path blender, script;
+};
+
+BlenderPrograms checkedPrograms(const BlenderCaptureOptions& o) {
     if (o.samples < 1) throw Error("", "samples", std::to_string(o.samples), "expected >= 1");
     if (o.frames < 1) throw Error("", "frames", std::to_string(o.frames), "expected >= 1");
     if (o.threads < 0) throw Error("", "threads", std::to_string(o.threads), "expected >= 0");
@@ -283,6 +364,15 @@ BlenderCaptureStats captureWithBlender(
     if (!fs::is_regular_file(script, ec)) {
         throw Error(script.string(), "script", "", "Blender's side of odibr is missing");
     }
+    return {*blender, script};
+}
+
+BlenderCaptureStats captureWithBlender(
+    const BlenderCaptureOptions& o, const std::function<void(const CaptureProgress&)>& progress) {
+    const auto start = std::chrono::steady_clock::now();
+    // Everything that can fail on bad input is checked before anything is written.
+    const BlenderPrograms programs = checkedPrograms(o);
+    std::error_code ec;
     std::vector<ViewSet> sets;
     sets.push_back(viewSetOf(o, o.rig, o.out, "", "odibr blender " + o.scene.stem().string()));
     if (!o.gt.empty()) {
@@ -312,87 +402,40 @@ BlenderCaptureStats captureWithBlender(
     }
 
     if (!todo.empty()) {
-        const fs::path work = o.out / ".blender";
         const bool fresh = !fs::exists(o.out, ec);
         for (const ViewSet& set : sets) fs::create_directories(set.dir);
-        fs::create_directories(work);
-        const std::string suffix = uniqueSuffix();
-        json items = json::array();
-        std::vector<fs::path> raws;
-        for (const Item* item : todo) {
-            raws.push_back(work / ((item->set->label.empty() ? "rig-" : "gt-") +
-                                   item->entry().camera.name + "-" + std::to_string(item->frame) +
-                                   ".exr"));
-            items.push_back({{"frame", o.frame_start + int(item->frame)},
-                             {"output", fs::absolute(raws.back()).string()},
-                             {"camera", json::parse(blenderCameraJson(item->entry().camera))}});
-        }
-        const fs::path job_file = work / ("job-" + suffix + ".json");
-        const fs::path log_file = work / ("blender-" + suffix + ".log");
-        writeTextAtomically(job_file, json{{"scene", fs::absolute(o.scene).string()},
-                                           {"samples", o.samples},
-                                           {"seed", o.seed},
-                                           {"items", items}}
-                                          .dump());
-        std::vector<std::string> arguments = {"-b", "--factory-startup"};
-        if (o.threads > 0) arguments.insert(arguments.end(), {"-t", std::to_string(o.threads)});
-        arguments.insert(arguments.end(), {"--python-exit-code", "3", "--python", script.string(),
-                                           "--", job_file.string()});
-        std::ofstream log(log_file);
-        std::optional<BlenderMessage> error;
-        double metres_per_unit = 1;
-        int status = 0;
-        {
-            ChildProcess child(*blender, arguments);
-            while (const auto line = child.nextLine()) {
-                const auto message = messageOf(*line);
-                if (!message) {
-                    log << *line << '\n';
-                    continue;
+        const BlenderJobFiles job = writeBlenderJob(o, todo);
+        const BlenderOutcome outcome = runBlender(
+            programs.blender, programs.script, o, job, todo,
+            [&] {
+                // The folder is a capture from its first finished camera on, not before.
+                if (!settings_written) {
+                    writeTextAtomically(o.out / kSettingsFile, settings.dump(1) + "\n");
+                    settings_written = true;
                 }
-                if (message->event == "ready") {
-                    stats.blender_version = message->fields.value("blender", "");
-                    metres_per_unit = message->fields.value("metres_per_unit", 1.0);
-                } else if (message->event == "error") {
-                    error = message;
-                } else if (message->event == "rendered") {
-                    const std::size_t index = message->fields.value("item", std::size_t(0));
-                    if (index >= todo.size()) continue;
-                    if (!settings_written) {
-                        writeTextAtomically(o.out / kSettingsFile, settings.dump(1) + "\n");
-                        settings_written = true;
-                    }
-                    writeViewFiles(raws[index], *todo[index], o, metres_per_unit);
-                    const double seconds = message->fields.value("seconds", 0.0);
-                    ++stats.rendered;
-                    stats.blender_seconds += seconds;
-                    if (progress) {
-                        const double mean = stats.blender_seconds / double(stats.rendered);
-                        progress({todo[index]->name(), todo[index]->frame, stats.rendered,
-                                  todo.size(), seconds,
-                                  mean * double(todo.size() - stats.rendered)});
-                    }
-                }
-            }
-            status = child.wait();
+            },
+            progress, stats);
+        fs::remove(job.job, ec);
+        if (outcome.error) fs::remove(job.log, ec);  // the message says it all
+        // A refused start leaves nothing (other shards may have started in the same folder); a
+        // failed one keeps Blender's log.
+        if (outcome.error && stats.rendered == 0 && fresh && o.shard.whole()) {
+            fs::remove_all(o.out, ec);
         }
-        log.close();
-        fs::remove(job_file, ec);
-        if (error) fs::remove(log_file, ec);  // the message says it all
-        if (stats.rendered == 0 && fresh) fs::remove_all(o.out, ec);
-        if (error) {
-            const json& f = error->fields;
+        if (outcome.error) {
+            const json& f = outcome.error->fields;
             const std::string field = f.value("field", "");
             throw Error(field == "scene" ? o.scene.string() : "", field,
                         field == "scene" ? "" : f.value("value", ""), f.value("reason", ""));
         }
-        if (status != 0 || stats.rendered < todo.size()) {
-            throw Error(log_file.string(), "blender", "exit status " + std::to_string(status),
+        if (outcome.status != 0 || stats.rendered < todo.size()) {
+            throw Error(job.log.string(), "blender",
+                        "exit status " + std::to_string(outcome.status),
                         "Blender stopped after " + std::to_string(stats.rendered) + " of " +
                             std::to_string(todo.size()) + " cameras; its output is in the log");
         }
-        fs::remove(log_file, ec);
-        fs::remove(work, ec);  // only when no other share still works in it
+        fs::remove(job.log, ec);
+        fs::remove(job.log.parent_path(), ec);  // only when no other share still works in it
     }
 
     stats.complete = std::all_of(all.begin(), all.end(), finished);

@@ -60,9 +60,9 @@ int main(int argc, char** argv) {
     app.require_subcommand(1);
     app.set_version_flag("--version", std::string("odibr ") + ODIBR_VERSION);
     const std::vector<odibr::cli::Subcommand> subcommands = {
-        odibr::cli::addInfo(app),     odibr::cli::addRender(app), odibr::cli::addEval(app),
-        odibr::cli::addRig(app),      odibr::cli::addSynth(app),  odibr::cli::addLattice(app),
-        odibr::cli::addCoverage(app), odibr::cli::addExtend(app), odibr::cli::addPlay(app),
+        odibr::cli::addInfo(app),     odibr::cli::addRender(app),  odibr::cli::addEval(app),
+        odibr::cli::addRig(app),      odibr::cli::addSynth(app),   odibr::cli::addLattice(app),
+        odibr::cli::addCoverage(app), odibr::cli::addExtend(app),  odibr::cli::addPlay(app),
         odibr::cli::addAnalyze(app),  odibr::cli::addConvert(app), odibr::cli::addBlender(app)};
     if (argc < 2) {
         std::cerr << app.help() << "\n";

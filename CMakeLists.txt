@@ -75,12 +75,6 @@ target_compile_options(odibr_lib PRIVATE $<$<CXX_COMPILER_ID:GNU>:-fno-semantic-
 # per-ray window loop (its comparisons); the values computed are the same.
 set_source_files_properties(src/window/disk_window.cpp PROPERTIES COMPILE_OPTIONS
                             $<$<CXX_COMPILER_ID:GNU,Clang>:-fno-trapping-math>)
-# Blender's side of `odibr blender`: found in the source tree by a build, beside the library
-# (share/odibr/blender) once installed.
-include(GNUInstallDirs)
-file(RELATIVE_PATH ODIBR_LIB_TO_DATA ${CMAKE_INSTALL_FULL_LIBDIR} ${CMAKE_INSTALL_FULL_DATADIR})
-set_source_files_properties(src/capture/blender_capture.cpp PROPERTIES COMPILE_DEFINITIONS
-  "ODIBR_BLENDER_SCRIPT_SOURCE=\"${PROJECT_SOURCE_DIR}/python/blender/odibr_blender.py\";ODIBR_LIB_TO_DATA=\"${ODIBR_LIB_TO_DATA}\"")
 # Optional: extension jobs share their views across MPI ranks when MPI is installed.
 find_package(MPI COMPONENTS CXX QUIET)
 if(MPI_CXX_FOUND)
@@ -124,6 +118,11 @@ set_target_properties(odibr PROPERTIES RUNTIME_OUTPUT_DIRECTORY ${CMAKE_BINARY_D
 # find_package(odibr) gives odibr::odibr. `cpack -G DEB` in the build folder makes a .deb.
 include(GNUInstallDirs)
 include(CMakePackageConfigHelpers)
+# Blender's side of `odibr blender`: found in the source tree by a build, beside the library
+# (share/odibr/blender) once installed.
+file(RELATIVE_PATH ODIBR_LIB_TO_DATA ${CMAKE_INSTALL_FULL_LIBDIR} ${CMAKE_INSTALL_FULL_DATADIR})
+set_source_files_properties(src/capture/blender_capture.cpp PROPERTIES COMPILE_DEFINITIONS
+  "ODIBR_BLENDER_SCRIPT_SOURCE=\"${PROJECT_SOURCE_DIR}/python/blender/odibr_blender.py\";ODIBR_LIB_TO_DATA=\"${ODIBR_LIB_TO_DATA}\"")
 set(ODIBR_INSTALL_CMAKEDIR ${CMAKE_INSTALL_LIBDIR}/cmake/odibr)
 # The installed command line finds the library beside it, wherever the prefix is.
 file(RELATIVE_PATH ODIBR_BIN_TO_LIB ${CMAKE_INSTALL_FULL_BINDIR} ${CMAKE_INSTALL_FULL_LIBDIR})

@@ -31,13 +31,6 @@ const fs::path kBlenderScripts = fs::path(ODIBR_SOURCE_DIR) / "python" / "blende
 #define ODIBR_REQUIRE_BLENDER() \
     if (!findProgram("blender")) GTEST_SKIP() << "Blender is absent (scripts/install-deps.sh)"
 
-// Runs Blender in the background on a Python script; its exit status.
-int runBlenderScript(const fs::path& script, const std::string& arguments, const fs::path& log) {
-    return std::system(("blender -b --factory-startup --python-exit-code 3 --python " +
-                        script.string() + " -- " + arguments + " > " + log.string() + " 2>&1")
-                           .c_str());
-}
-
 Camera perspective(const std::string& name, const Vec3d& centre, const Vec3d& target, double fov,
                    int width, int height) {
     CameraSettings settings;
@@ -92,9 +85,8 @@ class BlenderCapture : public ::testing::Test {
         s_dir = std::make_unique<test::ScratchDir>("blender-capture");
         const fs::path& dir = s_dir->path();
         s_scene = dir / "scene.blend";
-        if (runBlenderScript(kBlenderScripts / "example_scene.py", s_scene.string() + " --animate",
-                             dir / "scene.log") != 0) {
-            s_failure = "the example scene failed: " + (dir / "scene.log").string();
+        if (!test::buildExampleScene(s_scene, "--animate")) {
+            s_failure = "the example scene failed: " + s_scene.string() + ".log";
             return;
         }
         CameraSettings settings;
@@ -122,8 +114,8 @@ class BlenderCapture : public ::testing::Test {
         }
         fs::create_directories(dir / "probe");
         test::writeText(dir / "probe.json", probe.dump());
-        if (runBlenderScript(fs::path(ODIBR_SOURCE_DIR) / "tests" / "blender" / "probe.py",
-                             (dir / "probe.json").string(), dir / "probe.log") != 0) {
+        if (!test::runBlenderScript(fs::path(ODIBR_SOURCE_DIR) / "tests" / "blender" / "probe.py",
+                                    (dir / "probe.json").string(), dir / "probe.log")) {
             s_failure = "the probe failed: " + (dir / "probe.log").string();
         }
     }
@@ -138,15 +130,11 @@ class BlenderCapture : public ::testing::Test {
     struct Passes {
         StoredImage stored;
         float at(std::size_t p, const std::string& suffix) const {
-            for (std::size_t c = 0; c < stored.channel_names.size(); ++c) {
-                const std::string& n = stored.channel_names[c];
-                if (n.size() >= suffix.size() &&
-                    n.compare(n.size() - suffix.size(), suffix.size(), suffix) == 0) {
-                    return stored.image.pixels[p * std::size_t(stored.image.channels) + c];
-                }
-            }
-            ADD_FAILURE() << "no channel " << suffix;
-            return 0;
+            const int c = channelEndingWith(stored, suffix);
+            if (c < 0) ADD_FAILURE() << "no channel " << suffix;
+            return c < 0 ? 0
+                         : stored.image
+                               .pixels[p * std::size_t(stored.image.channels) + std::size_t(c)];
         }
     };
     static Passes passesOf(const Camera& camera) {

@@ -24,17 +24,12 @@ class BlenderJob : public ::testing::Test {
         if (!findProgram("blender")) return;
         s_dir = std::make_unique<test::ScratchDir>("blender-job");
         s_scene = s_dir->path() / "scene.blend";
-        const fs::path script =
-            fs::path(ODIBR_SOURCE_DIR) / "python" / "blender" / "example_scene.py";
-        s_built = std::system(("blender -b --factory-startup --python-exit-code 3 --python " +
-                               script.string() + " -- " + s_scene.string() + " --animate > " +
-                               (s_dir->path() / "scene.log").string() + " 2>&1")
-                                  .c_str()) == 0;
+        s_built = test::buildExampleScene(s_scene, "--animate");
     }
     static void TearDownTestSuite() { s_dir.reset(); }
     void SetUp() override {
         if (!findProgram("blender")) GTEST_SKIP() << "Blender is absent (scripts/install-deps.sh)";
-        ASSERT_TRUE(s_built) << (s_dir->path() / "scene.log");
+        ASSERT_TRUE(s_built) << s_scene.string() << ".log";
     }
 
     // `odibr blender` of the scene into `out` with a small rig and its centre gt views.
@@ -158,12 +153,7 @@ TEST_F(BlenderJob, SaysWhatIsWrongInOneLine) {
 TEST_F(BlenderJob, SceneUnitsBecomeMetres) {
     const fs::path& dir = s_dir->path();
     const fs::path scene = dir / "centimetres.blend";
-    const fs::path script = fs::path(ODIBR_SOURCE_DIR) / "python" / "blender" / "example_scene.py";
-    ASSERT_EQ(std::system(("blender -b --factory-startup --python-exit-code 3 --python " +
-                           script.string() + " -- " + scene.string() +
-                           " --animate --unit 0.01 > /dev/null 2>&1")
-                              .c_str()),
-              0);
+    ASSERT_TRUE(test::buildExampleScene(scene, "--animate --unit 0.01")) << scene << ".log";
     const fs::path out = dir / "centimetres";
     const auto r = test::runOdibr("blender " + scene.string() + " --out " + out.string() +
                                   " --rig plane:3:2:0.2 --res 32 --samples 4 --gt centre");

@@ -128,6 +128,17 @@ void expectSameFiles(const std::map<std::string, std::string>& a,
     for (const auto& [name, bytes] : b) EXPECT_TRUE(a.count(name)) << name << " is extra";
 }
 
+bool runBlenderScript(const fs::path& script, const std::string& arguments, const fs::path& log) {
+    return std::system(("blender -b --factory-startup --python-exit-code 3 --python " +
+                        script.string() + " -- " + arguments + " > " + log.string() + " 2>&1")
+                           .c_str()) == 0;
+}
+
+bool buildExampleScene(const fs::path& blend, const std::string& arguments) {
+    return runBlenderScript(fs::path(ODIBR_SOURCE_DIR) / "python" / "blender" / "example_scene.py",
+                            blend.string() + " " + arguments, blend.string() + ".log");
+}
+
 void writeText(const fs::path& file, const std::string& text) {
     std::ofstream(file, std::ios::binary) << text;
 }

@@ -78,6 +78,14 @@ std::map<std::string, std::string> filesIn(
 void expectSameFiles(const std::map<std::string, std::string>& a,
                      const std::map<std::string, std::string>& b);
 
+// Runs Blender in the background on a Python script with `arguments` after its "--", Blender's
+// output into `log`; whether the script succeeded.
+bool runBlenderScript(const std::filesystem::path& script, const std::string& arguments,
+                      const std::filesystem::path& log);
+// python/blender/example_scene.py: builds its scene into `blend` with `arguments` (--animate,
+// --unit M); whether it succeeded (Blender's output beside it, in <blend>.log).
+bool buildExampleScene(const std::filesystem::path& blend, const std::string& arguments = "");
+
 void writeText(const std::filesystem::path& file, const std::string& text);
 std::string readText(const std::filesystem::path& file);
 

@@ -33,6 +33,9 @@ struct StoredImage {
     std::vector<std::string> channel_names;  // as the file names them ("R", "Layer.Depth.Z")
 };
 
+// The first channel whose name ends in `suffix` ("Depth.Z" of "ViewLayer.Depth.Z"), or -1.
+[[nodiscard]] int channelEndingWith(const StoredImage& stored, const std::string& suffix);
+
 // Checks a header before the pixels are allocated and decoded; throws odibr::Error to refuse.
 using ImageHeaderCheck = std::function<void(const ImageHeader&)>;
 

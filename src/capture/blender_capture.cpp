@@ -4,7 +4,6 @@
 #include "odibr/blender_capture.h"
 
 #include <dlfcn.h>
-#include <unistd.h>
 
 #include <algorithm>
 #include <chrono>
@@ -20,13 +19,6 @@
 #include "odibr/error.h"
 #include "odibr/image_io.h"
 #include "odibr/lightfield.h"
-
-#ifndef ODIBR_BLENDER_SCRIPT_SOURCE
-#define ODIBR_BLENDER_SCRIPT_SOURCE ""
-#endif
-#ifndef ODIBR_LIB_TO_DATA
-#define ODIBR_LIB_TO_DATA "../share"
-#endif
 
 namespace odibr {
 
@@ -135,17 +127,11 @@ bool holdsSameCapture(const fs::path& out, const json& settings) {
     return true;
 }
 
-// The channel of a multilayer EXR whose name ends in `suffix` ("Combined.R" of
-// "ViewLayer.Combined.R").
+// The channel of Blender's multilayer EXR named "<layer>.<suffix>" ("ViewLayer.Combined.R").
 int channelOf(const StoredImage& stored, const std::string& suffix, const fs::path& file) {
-    for (std::size_t c = 0; c < stored.channel_names.size(); ++c) {
-        const std::string& name = stored.channel_names[c];
-        if (name.size() >= suffix.size() &&
-            name.compare(name.size() - suffix.size(), suffix.size(), suffix) == 0) {
-            return int(c);
-        }
-    }
-    throw Error(file.string(), "channel", suffix, "Blender's render lacks it");
+    const int channel = channelEndingWith(stored, suffix);
+    if (channel < 0) throw Error(file.string(), "channel", suffix, "Blender's render lacks it");
+    return channel;
 }
 
 // Colour and depth of a camera from Blender's multilayer EXR.
@@ -236,12 +222,6 @@ std::optional<BlenderMessage> messageOf(const std::string& line) {
     return BlenderMessage{j["event"].get<std::string>(), j};
 }
 
-std::string uniqueSuffix() {
-    char host[256] = {};
-    ::gethostname(host, sizeof host - 1);
-    return std::string(host) + "-" + std::to_string(::getpid());
-}
-
 // The files of one Blender run in OUT/.blender: its job, its log and a render per item.
 struct BlenderJobFiles {
     fs::path job, log;
@@ -252,9 +232,9 @@ BlenderJobFiles writeBlenderJob(const BlenderCaptureOptions& o,
                                 const std::vector<const Item*>& todo) {
     const fs::path work = o.out / ".blender";
     fs::create_directories(work);
-    const std::string suffix = uniqueSuffix();
-    BlenderJobFiles files{
-        work / ("job-" + suffix + ".json"), work / ("blender-" + suffix + ".log"), {}};
+    // Named for this process, as the temporaries of atomic writes are: shards share the folder.
+    const fs::path job = temporaryFor(work / "job.json");
+    BlenderJobFiles files{job, fs::path(job).replace_extension(".log"), {}};
     json items = json::array();
     for (const Item* item : todo) {
         files.renders.push_back(work / ((item->set->label.empty() ? "rig-" : "gt-") +

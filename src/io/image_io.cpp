@@ -177,6 +177,17 @@ StoredImage readImageFile(const fs::path& file, const std::string& field,
     return stored;
 }
 
+int channelEndingWith(const StoredImage& stored, const std::string& suffix) {
+    for (std::size_t c = 0; c < stored.channel_names.size(); ++c) {
+        const std::string& name = stored.channel_names[c];
+        if (name.size() >= suffix.size() &&
+            name.compare(name.size() - suffix.size(), suffix.size(), suffix) == 0) {
+            return int(c);
+        }
+    }
+    return -1;
+}
+
 void writeImageFile(const fs::path& file, const Image& image, SampleType type) {
     writeAtomically(file, [&](const fs::path& temporary) {
         auto output = OIIO::ImageOutput::create(temporary.string());

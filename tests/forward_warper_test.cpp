@@ -40,7 +40,8 @@ Film warp(const LightField& lf, const Camera& view, Rounding rounding) {
 }
 
 // A camera warped into itself: every pixel lands on its own centre, so nearest rounding gives
-// the image back bit for bit, weight 1, and holes exactly where depth is missing.
+// the image back bit for bit, weight 1 (to float rounding: the pinhole path evaluates the
+// footprint ratio in float), and holes exactly where depth is missing.
 TEST(ForwardWarper, IdentityWarpReproducesTheImageWithNearestRounding) {
     const LightField lf = oneCamera();
     const View& input = lf.views[0];
@@ -49,7 +50,7 @@ TEST(ForwardWarper, IdentityWarpReproducesTheImageWithNearestRounding) {
         ASSERT_EQ(film.holes[p], input.depth.pixels[p] == 0) << p;
         if (film.holes[p]) continue;
         EXPECT_EQ(film.depth.pixels[p], input.depth.pixels[p]) << p;
-        EXPECT_EQ(film.weight.pixels[p], 1.0f) << p;
+        EXPECT_NEAR(film.weight.pixels[p], 1.0f, 1e-6f) << p;
         for (int k = 0; k < 3; ++k) {
             EXPECT_EQ(film.rgb.pixels[3 * p + k], input.color.pixels[3 * p + k]) << p;
         }
@@ -135,6 +136,25 @@ TEST(ForwardWarper, ThreadCountDoesNotChangeABit) {
             EXPECT_EQ(films[k].weight.pixels, films[0].weight.pixels) << roundingName(rounding);
             EXPECT_EQ(films[k].holes, films[0].holes) << roundingName(rounding);
         }
+    }
+}
+
+// A sample budget too small for one pass warps the view in bands of tile rows (here one per row
+// of tiles): the same bits as one pass, in every rounding mode.
+TEST(ForwardWarper, BandsOfTileRowsGiveTheSameFilmAsOnePass) {
+    const LightField lf = synthLightField(planeAndBall(), frontRig(cameraSettings(48, 40)), 1);
+    const Camera view =
+        perspectiveView(cameraSettings(72, 100, 80), {0.03, -0.02, 0.01}, {7, 4, 2});
+    const BlendSettings blend = blendFor(lf, {view});
+    const auto shared = std::make_shared<const LightField>(lf);
+    for (const Rounding rounding : {Rounding::Nearest, Rounding::Four, Rounding::Hybrid}) {
+        const Film whole = ForwardWarper(shared, blend, rounding).render(view);
+        const Film banded = ForwardWarper(shared, blend, rounding, 1).render(view);
+        ASSERT_LT(whole.holeFraction(), 0.5) << roundingName(rounding);
+        EXPECT_EQ(banded.rgb.pixels, whole.rgb.pixels) << roundingName(rounding);
+        EXPECT_EQ(banded.depth.pixels, whole.depth.pixels) << roundingName(rounding);
+        EXPECT_EQ(banded.weight.pixels, whole.weight.pixels) << roundingName(rounding);
+        EXPECT_EQ(banded.holes, whole.holes) << roundingName(rounding);
     }
 }
 

@@ -45,12 +45,15 @@ template <typename Vec>
     return (O + s * d - C).norm();
 }
 
+// The Gaussian fall-off's disk radius in standard deviations.
+constexpr double kRadiusInSigmas = 3;
+
 template <typename Scalar>
 [[nodiscard]] inline Scalar falloffWeight(Falloff falloff, Scalar rho, Scalar radius) {
     if (!(rho <= radius)) return Scalar(0);
     if (falloff == Falloff::Linear) return radius > 0 ? Scalar(1) - rho / radius : Scalar(1);
     if (rho == 0) return Scalar(1);
-    const Scalar sigma = radius / Scalar(3);
+    const Scalar sigma = radius / Scalar(kRadiusInSigmas);
     return std::exp(-rho * rho / (Scalar(2) * sigma * sigma));
 }
 
@@ -116,6 +119,11 @@ struct DiskWindow {
     [[nodiscard]] auto weight(const Vec& O, const Vec& d, const Vec& C, const Vec& a) const {
         using Scalar = typename Vec::Scalar;
         return falloffWeight<Scalar>(falloff, windowDistance(O, d, C, a), Scalar(radius));
+    }
+    // The Gaussian fall-off inside the disk is exp(k · rho²): k, for loops that weigh many lines
+    // from rho² without its square root.
+    [[nodiscard]] double gaussianExponent() const {
+        return -(kRadiusInSigmas * kRadiusInSigmas / 2) / (radius * radius);
     }
     // The weight at rho² (WindowFromCentre::squaredDistance).
     [[nodiscard]] float weightOfSquared(float rho2) const {

@@ -5,9 +5,10 @@ Run by odibr as
 
 JOB.json (written by odibr, see src/capture/blender_capture.cpp) names the scene, the render
 settings and one item per camera and frame: the Blender camera (already in Blender's conventions,
-in metres) and the multilayer EXR to write. The passes are in the scene's units; odibr scales
-their depth by the metres per unit that the "ready" message states. Each EXR holds the linear colour (Combined), the Cycles Z pass, the
-world position and the object index; odibr turns them into the light field's files.
+in metres) and the multilayer EXR to write. Each EXR holds the linear colour (Combined), the
+Cycles Z pass, the world position and the object index, in the scene's units; odibr scales their
+depth by the metres per unit that the "ready" message states and turns them into the light
+field's files.
 
 Data passes (Z, position, index) come from the pixel centre's sample, colour from every sample
 under the scene's pixel filter: a depth map exact at pixel centres, as odibr expects.

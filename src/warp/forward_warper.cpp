@@ -1,235 +1,359 @@
 #include "warp/forward_warper.h"
 
-#include <tbb/blocked_range.h>
 #include <tbb/parallel_for.h>
 
 #include <algorithm>
-#include <atomic>
 #include <cmath>
-#include <cstring>
-#include <memory>
+#include <limits>
 
-#include "odibr/depth_codec.h"
-#include "odibr/error.h"
 #include "odibr/interrupt.h"
+#include "warp/warp_samples.h"
 
 namespace odibr {
 
 namespace {
 
-// Fixed-point accumulation: integer sums are exact and order-independent.
-constexpr double kFixedScale = 4294967296.0;  // 2^32
-constexpr float kMaxColor = 65504.0f;         // keeps sums far from int64 overflow
-
-std::int64_t fixed(double v) {
-    return std::int64_t(std::llround(v * kFixedScale));
-}
-
-// Depth is summed relative to the pixel's nearest depth (a ratio within the z-band, at least
-// 1), so that the sum stays far from overflow whatever the depth.
-struct Accumulator {
-    std::atomic<std::int64_t> w{0}, r{0}, g{0}, b{0}, z{0}, f{0};
-
-    void add(double weight, const float* rgb, float depth, float nearest, float flag) {
-        w.fetch_add(fixed(weight), std::memory_order_relaxed);
-        r.fetch_add(fixed(weight * std::min(rgb[0], kMaxColor)), std::memory_order_relaxed);
-        g.fetch_add(fixed(weight * std::min(rgb[1], kMaxColor)), std::memory_order_relaxed);
-        b.fetch_add(fixed(weight * std::min(rgb[2], kMaxColor)), std::memory_order_relaxed);
-        z.fetch_add(fixed(weight * (double(depth) / double(nearest))), std::memory_order_relaxed);
-        if (flag > 0) f.fetch_add(fixed(weight * flag), std::memory_order_relaxed);
-    }
-};
-
-// Positive floats order like their bit patterns, so an atomic integer min is a float min.
-void atomicMin(std::atomic<std::uint32_t>& slot, float value) {
-    std::uint32_t bits;
-    std::memcpy(&bits, &value, sizeof bits);
-    std::uint32_t current = slot.load(std::memory_order_relaxed);
-    while (bits < current &&
-           !slot.compare_exchange_weak(current, bits, std::memory_order_relaxed)) {
-    }
-}
-
-float asFloat(std::uint32_t bits) {
-    float f;
-    std::memcpy(&f, &bits, sizeof f);
-    return f;
-}
-
-// One input camera expressed in the virtual camera's frame.
-struct SourceCamera {
-    const View* view;
-    Eigen::Matrix3d view_from_input;  // rotation input camera frame → virtual camera frame
-    Vec3d input_in_view;              // input centre in the virtual camera frame
-    Vec3d view_in_input;              // virtual centre in the input camera frame
-};
+// The view is resolved in square tiles of this many pixels a side: each tile's samples are
+// accumulated by one task, in cache, with no atomic operations.
+constexpr int kTileSize = 32;
 
 enum SplatClass { kNearestClass = 0, kNeighbourClass = 1 };
 
+// floor() for the values a sample's position takes (within the view's rim, far inside int):
+// truncation corrected below zero, without the library call baseline x86-64 makes.
+int floorToInt(float v) {
+    const int truncated = int(v);
+    return truncated - (float(truncated) > v);
+}
+
+// Which view pixels a sample lands on, in which class and with what kernel weight.
 class Splatter {
   public:
-    Splatter(const Camera& view, Rounding rounding) : m_view(view), m_rounding(rounding) {}
+    Splatter(const Camera& view, Rounding rounding)
+        : m_view(view), m_rounding(rounding), m_wraps(view.hasFullLongitude()) {}
 
-    // Calls emit(pixel_index, splat_class, kernel_weight) for every pixel the projection at
-    // px covers.
-    template <typename Emit>
-    void forEachTarget(const Vec2d& px, Emit&& emit) const {
+    // Calls emit(x, y, kernel_weight) for every pixel of class kClass that the sample at
+    // (px, py) covers (px, py within the image and its one-pixel rim): the nearest pixel, or
+    // the 2 × 2 around the sample for "four"; the rest of the 2 × 2 for "hybrid"'s neighbours.
+    template <SplatClass kClass, typename Emit>
+    void forEachTarget(float px, float py, Emit&& emit) const {
         const int w = m_view.width, h = m_view.height;
-        // Points just in front of the view's image plane project arbitrarily far (beyond any
-        // int); nothing outside the image and its one-pixel rim is splatted.
-        if (!(px.x() > -1 && px.y() > -1 && px.x() < w + 1 && px.y() < h + 1)) return;
-        const int nx = int(std::floor(px.x())), ny = int(std::floor(px.y()));
         const auto tent = [&](int x, int y) {
-            return std::max(0.0, 1.0 - std::abs(px.x() - (x + 0.5))) *
-                   std::max(0.0, 1.0 - std::abs(px.y() - (y + 0.5)));
+            return std::max(0.0f, 1.0f - std::abs(px - (float(x) + 0.5f))) *
+                   std::max(0.0f, 1.0f - std::abs(py - (float(y) + 0.5f)));
         };
-        if (m_rounding != Rounding::Four && nx >= 0 && ny >= 0 && nx < w && ny < h) {
-            emit(std::size_t(ny) * w + nx, kNearestClass,
-                 m_rounding == Rounding::Nearest ? 1.0 : tent(nx, ny));
+        const int nx = floorToInt(px), ny = floorToInt(py);
+        if (kClass == kNearestClass && m_rounding != Rounding::Four) {
+            if (nx >= 0 && ny >= 0 && nx < w && ny < h) {
+                emit(nx, ny, m_rounding == Rounding::Nearest ? 1.0f : tent(nx, ny));
+            }
+            return;
         }
-        if (m_rounding == Rounding::Nearest) return;
-        const int x0 = int(std::floor(px.x() - 0.5)), y0 = int(std::floor(px.y() - 0.5));
-        const SplatClass neighbour = m_rounding == Rounding::Four ? kNearestClass : kNeighbourClass;
+        const bool block =
+            kClass == kNearestClass ? m_rounding == Rounding::Four : m_rounding == Rounding::Hybrid;
+        if (!block) return;
+        const int x0 = floorToInt(px - 0.5f), y0 = floorToInt(py - 0.5f);
         for (int dy = 0; dy < 2; ++dy) {
             const int y = y0 + dy;
             if (y < 0 || y >= h) continue;
             for (int dx = 0; dx < 2; ++dx) {
                 int x = x0 + dx;
-                if (m_view.hasFullLongitude()) x = (x + w) % w;  // across the ±180° seam
+                if (m_wraps) x = (x + w) % w;  // across the ±180° seam
                 if (x < 0 || x >= w) continue;
-                if (m_rounding == Rounding::Hybrid && x == nx && y == ny) continue;
-                emit(std::size_t(y) * w + x, neighbour, tent(x0 + dx, y));
+                if (kClass == kNeighbourClass && x == nx && y == ny) continue;
+                emit(x, y, tent(x0 + dx, y));
             }
+        }
+    }
+
+    // Calls per_tile(tile_x, tile_y) once for every tile of tile_size² pixels that some of the
+    // sample's target pixels lie in.
+    template <typename PerTile>
+    void forEachTile(float px, float py, int tile_size, PerTile&& per_tile) const {
+        // The targets span the pixels around the sample (the nearest alone when rounding to it).
+        const bool nearest = m_rounding == Rounding::Nearest;
+        const int x0 = floorToInt(nearest ? px : px - 0.5f);
+        const int y0 = floorToInt(nearest ? py : py - 0.5f);
+        const int x1 = nearest ? x0 : floorToInt(px + 0.5f);
+        const int y1 = nearest ? y0 : floorToInt(py + 0.5f);
+        int tile_xs[2], tile_ys[2], nx = 0, ny = 0;
+        for (const int x : {x0, x1}) {
+            const int column = m_wraps ? (x + m_view.width) % m_view.width : x;
+            if (column < 0 || column >= m_view.width) continue;
+            const int tile = column / tile_size;
+            if (nx == 0 || tile_xs[0] != tile) tile_xs[nx++] = tile;
+        }
+        for (const int y : {y0, y1}) {
+            if (y < 0 || y >= m_view.height) continue;
+            const int tile = y / tile_size;
+            if (ny == 0 || tile_ys[0] != tile) tile_ys[ny++] = tile;
+        }
+        for (int j = 0; j < ny; ++j) {
+            for (int i = 0; i < nx; ++i) per_tile(tile_xs[i], tile_ys[j]);
         }
     }
 
   private:
     const Camera& m_view;
     Rounding m_rounding;
+    bool m_wraps;  // a full panorama: columns wrap across the ±180° seam
 };
+
+// The samples of some rows of one input, ordered by the view tiles they land on (a sample
+// whose splat crosses a tile border is in each tile it reaches).
+struct SampleChunk {
+    int source;
+    int y0, y1;
+    std::vector<WarpSample>* samples;
+    std::vector<std::uint32_t> offsets;  // tile t's samples: [offsets[t], offsets[t + 1])
+};
+
+// What the samples landing on one view pixel add up to, per splat class.
+struct PixelSums {
+    double weight, rgb[3], depth_ratio, flag;  // depth relative to the pixel's nearest splat
+};
+
+// What the chunks and tiles of one view share.
+struct TileJob {
+    const Camera& view;
+    const Splatter& splatter;
+    const std::vector<SourceWarp>& sources;
+    std::vector<SampleChunk>& chunks;
+    int tiles_x;
+    int band_begin, band_end;  // the tile rows warped now
+    float zband;
+    bool has_flags;
+    Film& film;
+
+    [[nodiscard]] int tiles() const {
+        return tiles_x * ((view.height + kTileSize - 1) / kTileSize);
+    }
+};
+
+// The samples of a chunk's rows, ordered by tile.
+void binChunk(const TileJob& job, SampleChunk& chunk) {
+    thread_local std::vector<WarpSample> raw;
+    thread_local std::vector<int> tile_ids;
+    thread_local std::vector<std::uint8_t> tile_counts;
+    raw.clear(), tile_ids.clear(), tile_counts.clear();
+    const SourceWarp& source = job.sources[chunk.source];
+    for (int y = chunk.y0; y < chunk.y1; ++y) source.appendRow(y, raw);
+    const int tiles = job.tiles();
+    chunk.offsets.assign(std::size_t(tiles) + 1, 0);
+    for (const WarpSample& sample : raw) {
+        const std::size_t first = tile_ids.size();
+        job.splatter.forEachTile(sample.x, sample.y, kTileSize, [&](int tile_x, int tile_y) {
+            if (tile_y < job.band_begin || tile_y >= job.band_end) return;
+            const int tile = tile_y * job.tiles_x + tile_x;
+            tile_ids.push_back(tile);
+            ++chunk.offsets[std::size_t(tile) + 1];
+        });
+        tile_counts.push_back(std::uint8_t(tile_ids.size() - first));
+    }
+    for (int t = 0; t < tiles; ++t) chunk.offsets[t + 1] += chunk.offsets[t];
+    std::vector<WarpSample>& samples = *chunk.samples;
+    samples.resize(chunk.offsets[tiles]);
+    std::vector<std::uint32_t> next(chunk.offsets.begin(), chunk.offsets.end() - 1);
+    std::size_t id = 0;
+    for (std::size_t i = 0; i < raw.size(); ++i) {
+        for (int k = 0; k < tile_counts[i]; ++k) samples[next[tile_ids[id++]]++] = raw[i];
+    }
+}
+
+// One tile [x0, x1) × [y0, y1) of the view, and per splat class the nearest depth landing on each
+// of its pixels (front) and the sums of what lies within the z-band behind it.
+struct TileSplats {
+    int x0, y0, x1, y1;
+    std::vector<float> front[2];
+    std::vector<PixelSums> sums[2];
+
+    void reset(int tx0, int ty0, int tx1, int ty1) {
+        x0 = tx0, y0 = ty0, x1 = tx1, y1 = ty1;
+        const std::size_t area = std::size_t(x1 - x0) * std::size_t(y1 - y0);
+        for (int c = 0; c < 2; ++c) {
+            front[c].assign(area, std::numeric_limits<float>::infinity());
+            sums[c].assign(area, PixelSums{});
+        }
+    }
+    // The tile's index of view pixel (x, y), or −1 outside the tile.
+    [[nodiscard]] std::ptrdiff_t indexOf(int x, int y) const {
+        if (x < x0 || x >= x1 || y < y0 || y >= y1) return -1;
+        return std::ptrdiff_t(y - y0) * (x1 - x0) + (x - x0);
+    }
+};
+
+// The nearest depth of each class on the tile's pixels.
+void findFronts(const TileJob& job, int t, TileSplats& tile) {
+    for (const SampleChunk& chunk : job.chunks) {
+        for (std::uint32_t i = chunk.offsets[t]; i < chunk.offsets[t + 1]; ++i) {
+            const WarpSample& s = (*chunk.samples)[i];
+            const auto nearer = [&](std::vector<float>& front) {
+                return [&](int x, int y, float) {
+                    const std::ptrdiff_t p = tile.indexOf(x, y);
+                    if (p >= 0) front[p] = std::min(front[p], s.depth);
+                };
+            };
+            job.splatter.forEachTarget<kNearestClass>(s.x, s.y, nearer(tile.front[0]));
+            job.splatter.forEachTarget<kNeighbourClass>(s.x, s.y, nearer(tile.front[1]));
+        }
+    }
+}
+
+// The sums of the splats within the z-band of their class's front on the tile's pixels, in chunk
+// order (so the same for any thread count): of the nearest class on the pixels nearest(p)
+// accepts, of the neighbour class on those neighbour(p) accepts.
+template <typename NearestWanted, typename NeighbourWanted>
+void sumSplats(const TileJob& job, int t, TileSplats& tile, NearestWanted&& nearest_wanted,
+               NeighbourWanted&& neighbour_wanted) {
+    for (const SampleChunk& chunk : job.chunks) {
+        const View& input = job.sources[chunk.source].input();
+        const float* colour = input.color.pixels.data();
+        const float* flag = input.flag.empty() ? nullptr : input.flag.pixels.data();
+        for (std::uint32_t i = chunk.offsets[t]; i < chunk.offsets[t + 1]; ++i) {
+            const WarpSample& s = (*chunk.samples)[i];
+            const float* rgb = colour + 3 * std::size_t(s.pixel);
+            const double sample_flag = flag ? flag[s.pixel] : 0.0f;
+            const auto add = [&](int splat_class, const auto& wanted) {
+                return [&, splat_class](int x, int y, float kernel) {
+                    const std::ptrdiff_t p = tile.indexOf(x, y);
+                    if (p < 0 || !wanted(p)) return;
+                    const float nearest = tile.front[splat_class][p];
+                    if (!withinZBand(s.depth, nearest, job.zband)) return;
+                    const double w = double(s.weight * kernel);
+                    PixelSums& sum = tile.sums[splat_class][p];
+                    sum.weight += w;
+                    for (int k = 0; k < 3; ++k) sum.rgb[k] += w * rgb[k];
+                    // Depth relative to the pixel's nearest splat (a ratio within the z-band, at
+                    // least 1): the sum keeps its precision whatever the depth.
+                    sum.depth_ratio += w * (double(s.depth) / double(nearest));
+                    sum.flag += w * sample_flag;
+                };
+            };
+            job.splatter.forEachTarget<kNearestClass>(s.x, s.y, add(kNearestClass, nearest_wanted));
+            job.splatter.forEachTarget<kNeighbourClass>(s.x, s.y,
+                                                        add(kNeighbourClass, neighbour_wanted));
+        }
+    }
+}
+
+// Tile t of the view: the nearest splats' blend where one is kept, else the neighbours' (hybrid
+// rounding). The neighbours are summed only on the pixels that need them.
+void resolveTile(const TileJob& job, int t) {
+    const Camera& view = job.view;
+    const int x0 = (t % job.tiles_x) * kTileSize, y0 = (t / job.tiles_x) * kTileSize;
+    thread_local TileSplats tile;
+    tile.reset(x0, y0, std::min(x0 + kTileSize, view.width), std::min(y0 + kTileSize, view.height));
+    findFronts(job, t, tile);
+    const std::vector<float>& nearest_front = tile.front[kNearestClass];
+    const std::vector<PixelSums>& nearest_sums = tile.sums[kNearestClass];
+    const auto all = [](std::ptrdiff_t) { return true; };
+    const auto none = [](std::ptrdiff_t) { return false; };
+    sumSplats(job, t, tile, all, [&](std::ptrdiff_t p) { return std::isinf(nearest_front[p]); });
+    // Where the nearest splats that landed weigh nothing (a footprint ratio whose fourth power
+    // vanishes in float), the neighbours fill in after all.
+    const auto landed_weightless = [&](std::ptrdiff_t p) {
+        return !std::isinf(nearest_front[p]) && !(nearest_sums[p].weight > 0);
+    };
+    bool any_weightless = false;
+    for (std::size_t p = 0; p < nearest_sums.size() && !any_weightless; ++p) {
+        any_weightless = landed_weightless(std::ptrdiff_t(p));
+    }
+    if (any_weightless) sumSplats(job, t, tile, none, landed_weightless);
+    Film& film = job.film;
+    for (int y = tile.y0; y < tile.y1; ++y) {
+        for (int x = tile.x0; x < tile.x1; ++x) {
+            const std::size_t p = std::size_t(y) * view.width + x;
+            const std::ptrdiff_t q = tile.indexOf(x, y);
+            const int kept = nearest_sums[q].weight > 0 ? kNearestClass : kNeighbourClass;
+            const PixelSums& sum = tile.sums[kept][q];
+            if (!(sum.weight > 0)) {
+                film.holes[p] = 1;
+                continue;
+            }
+            const double inv = 1.0 / sum.weight;
+            for (int k = 0; k < 3; ++k) film.rgb.pixels[3 * p + k] = float(sum.rgb[k] * inv);
+            film.depth.pixels[p] = float(sum.depth_ratio * inv * double(tile.front[kept][q]));
+            film.weight.pixels[p] = float(sum.weight);
+            if (job.has_flags) film.flag.pixels[p] = float(sum.flag * inv);
+        }
+    }
+}
 
 }  // namespace
 
 ForwardWarper::ForwardWarper(std::shared_ptr<const LightField> light_field, BlendSettings blend,
-                             Rounding rounding)
+                             Rounding rounding, std::size_t max_sample_bytes)
     : m_light_field(std::move(light_field)),
       m_cameras(m_light_field->cameras()),
       m_blend(blend),
-      m_rounding(rounding) {}
+      m_rounding(rounding),
+      m_max_sample_bytes(std::max<std::size_t>(1, max_sample_bytes)) {}
 
 Film ForwardWarper::render(const Camera& view) const {
-    const std::vector<int> active =
-        camerasWithinWindow(viewCone(view), m_cameras, m_blend.window.radius);
-    std::vector<SourceCamera> sources;
-    for (int i : active) {
-        const Camera& in = m_cameras[i];
-        sources.push_back({&m_light_field->views[i], view.R_wc.transpose() * in.R_wc,
-                           view.toCamera(in.C), in.toCamera(view.C)});
+    std::vector<int> active = camerasWithinWindow(viewCone(view), m_cameras, m_blend.window.radius);
+    // In name order: the sums then do not depend on the order of the inputs.
+    std::sort(active.begin(), active.end(), [&](int a, int b) {
+        return m_cameras[a].name != m_cameras[b].name ? m_cameras[a].name < m_cameras[b].name
+                                                      : a < b;
+    });
+    std::vector<SourceWarp> sources;
+    sources.reserve(active.size());
+    std::size_t total_rows = 0;
+    for (const int i : active) {
+        sources.emplace_back(m_light_field->views[i], view, m_blend.window);
+        total_rows += std::size_t(m_cameras[i].height);
     }
-    // Rows of all active cameras, flattened, are the unit of parallel work.
-    std::vector<std::pair<int, int>> rows;
-    for (int s = 0; s < int(sources.size()); ++s) {
-        for (int y = 0; y < sources[s].view->camera().height; ++y) rows.emplace_back(s, y);
-    }
-
-    const std::size_t pixel_count = std::size_t(view.width) * view.height;
-    const float infinity = std::numeric_limits<float>::infinity();
-    std::uint32_t infinity_bits;
-    std::memcpy(&infinity_bits, &infinity, sizeof infinity_bits);
-    // Per pixel and splat class: the nearest depth, then the accumulated band behind it.
-    auto front = std::make_unique<std::atomic<std::uint32_t>[]>(pixel_count * 2);
-    for (std::size_t i = 0; i < pixel_count * 2; ++i) front[i].store(infinity_bits);
-    auto accumulators = std::make_unique<Accumulator[]>(pixel_count * 2);
-
     const Splatter splatter(view, m_rounding);
-    const DiskWindow window = m_blend.window;
+    const int tiles_x = (view.width + kTileSize - 1) / kTileSize;
+    const int tiles_y = (view.height + kTileSize - 1) / kTileSize;
 
-    // Visits every sample of a row: its target pixel position, depth in the view, weight and
-    // colour. Both passes use it, so they see exactly the same samples.
-    const auto forEachSample = [&](int s, int y, auto&& visit) {
-        const SourceCamera& src = sources[s];
-        const Camera& in = src.view->camera();
-        const float* depth_row = src.view->depth.row(y);
-        const float* color_row = src.view->color.row(y);
-        const float* flag_row = src.view->flag.empty() ? nullptr : src.view->flag.row(y);
-        const Vec3d disk_centre = Vec3d::Zero();
-        const Vec3d disk_axis = in.R_wc.transpose() * in.windowAxis();
-        for (int x = 0; x < in.width; ++x) {
-            const float z = depth_row[x];
-            if (!isValidDepth(z)) continue;  // 0 from the loader; NaN, Inf and the like in memory
-            const Vec3d p_in = in.unprojectCamera({x + 0.5, y + 0.5}, z);
-            const double window_weight = window.weight(
-                src.view_in_input, Vec3d(p_in - src.view_in_input), disk_centre, disk_axis);
-            if (!(window_weight > 0)) continue;
-            const Vec3d p_view = src.view_from_input * p_in + src.input_in_view;
-            const auto px = view.projectCamera(p_view);
-            if (!px) continue;
-            // The pixels' footprints at the point, for the detail factor.
-            const double footprint =
-                (p_view.norm() * std::sqrt(view.pixelSolidAngle(*px))) /
-                (p_in.norm() * std::sqrt(in.pixelSolidAngle({x + 0.5, y + 0.5})));
-            // A splatted pixel is its own colour sample, so it counts as clean: with the edge
-            // confidence of pixels that touch a depth edge the baseline lost 0.09-0.17 dB
-            // psnr_valid (data/classroom_front, classroom_ico42_256). Colour and depth weights
-            // are then equal.
-            const double weight = sampleWeights(window_weight, footprint, 1.0).depth;
-            visit(*px, float(view.depthOf(p_view)), weight, color_row + 3 * x,
-                  flag_row ? flag_row[x] : 0.0f);
+    // Rows in chunks of a few hundred per view: the unit of parallel work, few enough that
+    // every tile can look up its share of each.
+    const int rows_per_chunk = int(std::max<std::size_t>(4, (total_rows + 511) / 512));
+    std::vector<SampleChunk> chunks;
+    for (int s = 0; s < int(sources.size()); ++s) {
+        const int height = sources[s].input().camera().height;
+        for (int y = 0; y < height; y += rows_per_chunk) {
+            chunks.push_back({s, y, std::min(y + rows_per_chunk, height), nullptr, {}});
         }
-    };
-    const auto forEachRow = [&](auto&& per_row) {
-        tbb::parallel_for(tbb::blocked_range<std::size_t>(0, rows.size(), 4),
-                          [&](const tbb::blocked_range<std::size_t>& range) {
-                              throwIfInterrupted();
-                              for (std::size_t r = range.begin(); r < range.end(); ++r) {
-                                  per_row(rows[r].first, rows[r].second);
-                              }
-                          });
-    };
-
-    // Pass 1: the nearest depth landing on each pixel, per class.
-    forEachRow([&](int s, int y) {
-        forEachSample(s, y, [&](const Vec2d& px, float z, double, const float*, float) {
-            splatter.forEachTarget(px, [&](std::size_t p, int splat_class, double) {
-                atomicMin(front[2 * p + splat_class], z);
-            });
-        });
-    });
-    // Pass 2: accumulate what lies within the z-band of that nearest depth.
-    forEachRow([&](int s, int y) {
-        forEachSample(s, y, [&](const Vec2d& px, float z, double w, const float* rgb, float flag) {
-            splatter.forEachTarget(px, [&](std::size_t p, int splat_class, double kernel) {
-                const std::size_t slot = 2 * p + splat_class;
-                const float nearest = asFloat(front[slot].load(std::memory_order_relaxed));
-                if (withinZBand(z, nearest, m_blend.zband)) {
-                    accumulators[slot].add(w * kernel, rgb, z, nearest, flag);
-                }
-            });
-        });
-    });
+    }
+    std::vector<std::vector<WarpSample>> buffers;
+    {
+        const std::lock_guard<std::mutex> lock(m_buffers_mutex);
+        buffers.swap(m_buffers);
+    }
+    buffers.resize(chunks.size());
+    for (std::size_t c = 0; c < chunks.size(); ++c) chunks[c].samples = &buffers[c];
 
     Film film(view.width, view.height);
     const bool has_flags = std::any_of(sources.begin(), sources.end(),
-                                       [](const SourceCamera& c) { return !c.view->flag.empty(); });
+                                       [](const SourceWarp& s) { return !s.input().flag.empty(); });
     if (has_flags) film.flag = Image(view.width, view.height, 1);
-    tbb::parallel_for(std::size_t(0), pixel_count, [&](std::size_t p) {
-        std::size_t slot = 2 * p;
-        // No nearest splat kept: the neighbours fill in.
-        if (accumulators[slot].w.load() == 0) ++slot;
-        const Accumulator* acc = &accumulators[slot];
-        const std::int64_t w = acc->w.load();
-        if (w == 0) {
-            film.holes[p] = 1;
-            return;
-        }
-        const double inv = 1.0 / double(w);
-        film.rgb.pixels[3 * p + 0] = float(double(acc->r.load()) * inv);
-        film.rgb.pixels[3 * p + 1] = float(double(acc->g.load()) * inv);
-        film.rgb.pixels[3 * p + 2] = float(double(acc->b.load()) * inv);
-        film.depth.pixels[p] = float(double(acc->z.load()) * inv * asFloat(front[slot].load()));
-        film.weight.pixels[p] = float(double(w) / kFixedScale);
-        if (has_flags) film.flag.pixels[p] = float(double(acc->f.load()) * inv);
-    });
+    // Nearly every sample carrying weight lands in one tile (a few in two); at most all do.
+    std::size_t valid_pixels = 0;
+    for (const SourceWarp& source : sources) {
+        const View& input = source.input();
+        valid_pixels += input.depth.pixelCount() -
+                        std::min(input.depth.pixelCount(), std::size_t(input.invalid_depth));
+    }
+    const std::size_t sample_bytes = valid_pixels * sizeof(WarpSample) * 5 / 4;
+    const int bands = int(std::clamp<std::size_t>(
+        (sample_bytes + m_max_sample_bytes - 1) / m_max_sample_bytes, 1, std::size_t(tiles_y)));
+    for (int band = 0; band < bands; ++band) {
+        const int band_begin = band * tiles_y / bands, band_end = (band + 1) * tiles_y / bands;
+        const TileJob job{view,       splatter, sources,       chunks,    tiles_x,
+                          band_begin, band_end, m_blend.zband, has_flags, film};
+        tbb::parallel_for(std::size_t(0), chunks.size(), [&](std::size_t c) {
+            throwIfInterrupted();  // an exception cancels the remaining chunks
+            binChunk(job, chunks[c]);
+        });
+        tbb::parallel_for(band_begin * tiles_x, band_end * tiles_x, [&](int t) {
+            throwIfInterrupted();
+            resolveTile(job, t);
+        });
+    }
+    const std::lock_guard<std::mutex> lock(m_buffers_mutex);
+    if (m_buffers.empty()) m_buffers.swap(buffers);
     return film;
 }
 

@@ -51,11 +51,11 @@ struct AnalysisSettings {
                                                       const std::vector<int>& cameras = {},
                                                       const AnalysisSettings& settings = {});
 
-// The cheap screening of one input: the share of a sparse sample of its textured pixels that
-// look view-dependent against its nearest neighbours. Cameras above kScreeningThreshold get the
-// full analysis.
-[[nodiscard]] double screenView(const LightField& light_field, int camera,
-                                const AnalysisSettings& settings = {});
+// The cheap screening of every input: per camera, the share of a sparse sample of its textured
+// pixels that look view-dependent against its nearest neighbours. Cameras above
+// kScreeningThreshold get the full analysis. TBB-parallel over cameras, deterministic.
+[[nodiscard]] std::vector<double> screenViews(const LightField& light_field,
+                                              const AnalysisSettings& settings = {});
 constexpr double kScreeningThreshold = 0.01;
 
 // The analysis files of a light field in DIR: per camera with flagged pixels <Name>_vd_flag.png

@@ -2,7 +2,6 @@
 // the user names, the cache, or screening and analysis, with the analysis cached for the next
 // render.
 
-#include <tbb/parallel_for.h>
 
 #include <algorithm>
 #include <chrono>
@@ -22,7 +21,7 @@ namespace fs = std::filesystem;
 namespace {
 
 // Bump when the analysis changes what it finds, so that old cache entries are not reused.
-constexpr std::uint64_t kAnalysisVersion = 1;
+constexpr std::uint64_t kAnalysisVersion = 2;
 
 // FNV-1a over 64-bit words: a content key, not a cryptographic hash.
 class ContentHash {
@@ -163,10 +162,7 @@ std::vector<ParallaxLayer> parallaxLayersFor(const LightField& light_field,
     std::vector<int> cameras;
     if (options.view_dependent == ViewDependent::Auto) {
         const auto start = std::chrono::steady_clock::now();
-        std::vector<double> shares(light_field.views.size(), 0.0);
-        tbb::parallel_for(std::size_t(0), shares.size(), [&](std::size_t c) {
-            shares[c] = screenView(light_field, int(c), options.analysis);
-        });
+        const std::vector<double> shares = screenViews(light_field, options.analysis);
         // A camera beside one that screening flags is analysed on weaker evidence: a mirror
         // one camera sees, its neighbours mostly see too.
         const std::vector<Camera> all = light_field.cameras();

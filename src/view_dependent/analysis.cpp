@@ -62,27 +62,36 @@ std::vector<ParallaxLayer> analyzeViews(const LightField& light_field,
         neighbours.push_back(vd::analysisNeighbours(all, c, settings));
     }
     const std::vector<vd::AnalysisImage> images = imagesFor(light_field, neighbours, cameras);
+    const double sweep_far = vd::sweepFar(light_field);
     std::vector<ParallaxLayer> layers(light_field.views.size());
     tbb::parallel_for(std::size_t(0), cameras.size(), [&](std::size_t i) {
         throwIfInterrupted();
         const int c = cameras[i];
         const vd::SweepEvidence evidence =
-            vd::sweepView(light_field, images, c, neighbours[i], settings);
+            vd::sweepView(light_field, images, c, neighbours[i], settings, sweep_far);
         ParallaxLayer layer = vd::flagRegion(evidence, light_field.views[c].depth, settings);
         if (layer.flaggedPixels() > 0) layers[c] = std::move(layer);
     });
     return layers;
 }
 
-double screenView(const LightField& light_field, int camera, const AnalysisSettings& settings) {
+std::vector<double> screenViews(const LightField& light_field,
+                                const AnalysisSettings& settings) {
     AnalysisSettings screening = settings;
     screening.neighbours = std::min(settings.neighbours, kScreeningNeighbours);
     const std::vector<Camera> all = light_field.cameras();
-    const std::vector<std::vector<int>> neighbours = {
-        vd::analysisNeighbours(all, camera, screening)};
-    const std::vector<vd::AnalysisImage> images = imagesFor(light_field, neighbours, {camera});
-    return vd::seedShareOfSample(light_field, images, camera, neighbours[0], screening,
-                                 kScreeningStride);
+    const std::vector<int> cameras = allCameras(light_field);
+    std::vector<std::vector<int>> neighbours;
+    for (int c : cameras) neighbours.push_back(vd::analysisNeighbours(all, c, screening));
+    const std::vector<vd::AnalysisImage> images = imagesFor(light_field, neighbours, cameras);
+    const double sweep_far = vd::sweepFar(light_field);
+    std::vector<double> shares(cameras.size(), 0.0);
+    tbb::parallel_for(std::size_t(0), cameras.size(), [&](std::size_t c) {
+        throwIfInterrupted();
+        shares[c] = vd::seedShareOfSample(light_field, images, int(c), neighbours[c], screening,
+                                          kScreeningStride, sweep_far);
+    });
+    return shares;
 }
 
 LightField withFlags(const LightField& light_field, const std::vector<ParallaxLayer>& layers) {

@@ -17,16 +17,32 @@ constexpr int kMinSeeing = 2;            // neighbours that must see a point to 
 constexpr float kVarianceFloor = 1e-6f;  // below it a warped patch counts as flat
 constexpr double kReflectedReach = 4;    // the sweep's far end over the farthest recorded depth
 
+// What a warped pixel adds to its patches' sums: seen (1 or 0), luma, luma², luma × the
+// reference's luma, r, g, b, and a pad that keeps the terms of a pixel in one aligned block.
+struct PatchTerms {
+    static constexpr int kCount = 7;
+    alignas(32) float v[8] = {0, 0, 0, 0, 0, 0, 0, 0};
+
+    PatchTerms& operator+=(const PatchTerms& o) {
+        for (int i = 0; i < 8; ++i) v[i] += o.v[i];
+        return *this;
+    }
+    PatchTerms& operator-=(const PatchTerms& o) {
+        for (int i = 0; i < 8; ++i) v[i] -= o.v[i];
+        return *this;
+    }
+};
+
 // Sums over the (2r + 1)² window around each pixel, clipped at the image's borders.
-void boxSum(const std::vector<float>& in, std::vector<float>& out, int w, int h,
-            std::vector<float>& rows) {
+template <typename T>
+void boxSum(const std::vector<T>& in, std::vector<T>& out, int w, int h, std::vector<T>& rows) {
     const int r = kPatchRadius;
     rows.resize(std::max(rows.size(), std::size_t(w) * h));
     out.resize(std::max(out.size(), std::size_t(w) * h));
     for (int y = 0; y < h; ++y) {
-        const float* src = &in[std::size_t(y) * w];
-        float* dst = &rows[std::size_t(y) * w];
-        float s = 0;
+        const T* src = &in[std::size_t(y) * w];
+        T* dst = &rows[std::size_t(y) * w];
+        T s{};
         for (int x = 0; x <= std::min(r, w - 1); ++x) s += src[x];
         for (int x = 0; x < w; ++x) {
             dst[x] = s;
@@ -34,19 +50,19 @@ void boxSum(const std::vector<float>& in, std::vector<float>& out, int w, int h,
             if (x - r >= 0) s -= src[x - r];
         }
     }
-    std::vector<float> acc(std::size_t(w), 0.0f);
+    std::vector<T> acc(std::size_t(w), T{});
     for (int y = 0; y <= std::min(r, h - 1); ++y) {
         for (int x = 0; x < w; ++x) acc[x] += rows[std::size_t(y) * w + x];
     }
     for (int y = 0; y < h; ++y) {
-        float* dst = &out[std::size_t(y) * w];
+        T* dst = &out[std::size_t(y) * w];
         for (int x = 0; x < w; ++x) dst[x] = acc[x];
         if (y + r + 1 < h) {
-            const float* add = &rows[std::size_t(y + r + 1) * w];
+            const T* add = &rows[std::size_t(y + r + 1) * w];
             for (int x = 0; x < w; ++x) acc[x] += add[x];
         }
         if (y - r >= 0) {
-            const float* sub = &rows[std::size_t(y - r) * w];
+            const T* sub = &rows[std::size_t(y - r) * w];
             for (int x = 0; x < w; ++x) acc[x] -= sub[x];
         }
     }
@@ -57,16 +73,49 @@ int windowCount(int x, int n) {
     return std::min(x + kPatchRadius, n - 1) - std::max(x - kPatchRadius, 0) + 1;
 }
 
-// The reference camera's patch statistics.
+// One patch of the reference camera: its luma's mean and σ, its colour's mean.
+struct PatchStats {
+    float mean_luma, sigma_luma, mean_r, mean_g, mean_b;
+};
+
+// The reference camera's patch statistics, per pixel.
 struct ReferencePatches {
     std::vector<float> mean_luma, sigma_luma, mean_r, mean_g, mean_b;
+
+    [[nodiscard]] PatchStats at(std::size_t p) const {
+        return {mean_luma[p], sigma_luma[p], mean_r[p], mean_g[p], mean_b[p]};
+    }
 };
+
+// The statistics of the one patch around (x, y), summed directly.
+PatchStats patchStatsAt(const AnalysisImage& img, int x, int y) {
+    const int w = img.width, h = img.height;
+    float sums[5] = {0, 0, 0, 0, 0};
+    for (int qy = std::max(0, y - kPatchRadius); qy <= std::min(h - 1, y + kPatchRadius); ++qy) {
+        for (int qx = std::max(0, x - kPatchRadius); qx <= std::min(w - 1, x + kPatchRadius);
+             ++qx) {
+            const std::size_t q = std::size_t(qy) * w + qx;
+            const auto& [luma, r, g, b] = img.lrgb[q];
+            sums[0] += luma, sums[1] += luma * luma;
+            sums[2] += r, sums[3] += g, sums[4] += b;
+        }
+    }
+    const float inv = 1.0f / float(windowCount(x, w) * windowCount(y, h));
+    const float mean = sums[0] * inv;
+    return {mean, std::sqrt(std::max(0.0f, sums[1] * inv - mean * mean)), sums[2] * inv,
+            sums[3] * inv, sums[4] * inv};
+}
 
 ReferencePatches referencePatches(const AnalysisImage& img) {
     const int w = img.width, h = img.height;
     const std::size_t n = std::size_t(w) * h;
-    std::vector<float> squares(n), rows, sum;
-    for (std::size_t p = 0; p < n; ++p) squares[p] = img.luma[p] * img.luma[p];
+    std::vector<float> planes[5], rows, sum;  // luma, luma², r, g, b
+    for (auto& plane : planes) plane.resize(n);
+    for (std::size_t p = 0; p < n; ++p) {
+        const auto& [luma, r, g, b] = img.lrgb[p];
+        planes[0][p] = luma, planes[1][p] = luma * luma;
+        planes[2][p] = r, planes[3][p] = g, planes[4][p] = b;
+    }
     ReferencePatches out;
     const auto mean = [&](const std::vector<float>& plane, std::vector<float>& result) {
         boxSum(plane, sum, w, h, rows);
@@ -78,15 +127,15 @@ ReferencePatches referencePatches(const AnalysisImage& img) {
             }
         }
     };
-    mean(img.luma, out.mean_luma);
-    mean(squares, out.sigma_luma);
+    mean(planes[0], out.mean_luma);
+    mean(planes[1], out.sigma_luma);
     for (std::size_t p = 0; p < n; ++p) {
         const float m = out.mean_luma[p];
         out.sigma_luma[p] = std::sqrt(std::max(0.0f, out.sigma_luma[p] - m * m));
     }
-    mean(img.r, out.mean_r);
-    mean(img.g, out.mean_g);
-    mean(img.b, out.mean_b);
+    mean(planes[2], out.mean_r);
+    mean(planes[3], out.mean_g);
+    mean(planes[4], out.mean_b);
     return out;
 }
 
@@ -126,11 +175,10 @@ struct Neighbour {
         const float ax = fx - float(x0), ay = fy - float(y0);
         const std::size_t p00 = std::size_t(y0) * w + x0, p01 = std::size_t(y0) * w + x1,
                           p10 = std::size_t(y1) * w + x0, p11 = std::size_t(y1) * w + x1;
-        const std::vector<float>* planes[4] = {&img->luma, &img->r, &img->g, &img->b};
+        const auto& q = img->lrgb;
         for (int c = 0; c < 4; ++c) {
-            const std::vector<float>& q = *planes[c];
-            out[c] = (1 - ay) * ((1 - ax) * q[p00] + ax * q[p01]) +
-                     ay * ((1 - ax) * q[p10] + ax * q[p11]);
+            out[c] = (1 - ay) * ((1 - ax) * q[p00][c] + ax * q[p01][c]) +
+                     ay * ((1 - ax) * q[p10][c] + ax * q[p11][c]);
         }
     }
 };
@@ -154,18 +202,18 @@ std::vector<Neighbour> neighboursOf(const LightField& lf, const std::vector<Anal
 
 // The patch cost from a neighbour's sums over the patch (warped luma, its square, its product
 // with the reference luma, colour) and the reference's patch statistics.
-float patchCost(float seen, const float* sums, const ReferencePatches& ref, std::size_t p) {
+float patchCost(float seen, const float* sums, const PatchStats& ref) {
     const float inv = 1.0f / seen;
     const float mean_w = sums[0] * inv;
     const float var_w = std::max(0.0f, sums[1] * inv - mean_w * mean_w);
-    const float mean_r = ref.mean_luma[p], sigma_r = ref.sigma_luma[p];
+    const float mean_r = ref.mean_luma, sigma_r = ref.sigma_luma;
     const float cov = sums[2] * inv - mean_r * mean_w;
     const float zncc = var_w > kVarianceFloor && sigma_r > 0
                            ? std::clamp(cov / (sigma_r * std::sqrt(var_w)), -1.0f, 1.0f)
                            : 0.0f;
     const float colour =
-        (std::abs(sums[3] * inv - ref.mean_r[p]) + std::abs(sums[4] * inv - ref.mean_g[p]) +
-         std::abs(sums[5] * inv - ref.mean_b[p])) /
+        (std::abs(sums[3] * inv - ref.mean_r) + std::abs(sums[4] * inv - ref.mean_g) +
+         std::abs(sums[5] * inv - ref.mean_b)) /
         3.0f;
     return 1.0f - zncc + kColourWeight * colour;
 }
@@ -184,33 +232,48 @@ float aggregate(float* costs, int count) {
     return sum / float(best);
 }
 
-// The per-pixel geometry of a sweep: the reference ray (point at depth value 1) and the range
-// of inverse depths, from near_factor × the own depth to the far range.
+// The geometry of a pixel's sweep: its ray (the point at depth value 1) and the range of
+// inverse depths, from near_factor × its own depth to the far range (0: not swept).
+struct SweepPoint {
+    Vec3f ray;
+    float inverse_near = 0, inverse_own = 0;
+};
+
+SweepPoint sweepPointOf(const View& view, int x, int y, const AnalysisSettings& settings,
+                        float inverse_far) {
+    SweepPoint point;
+    point.ray = view.camera().unprojectCamera({x + 0.5, y + 0.5}, 1.0).cast<float>();
+    const float z = view.depth.at(x, y);
+    if (!isValidDepth(z)) return point;
+    const float near = 1.0f / (float(settings.near_factor) * z);
+    if (!(near > inverse_far)) return point;
+    point.inverse_near = near;
+    point.inverse_own = 1.0f / z;
+    return point;
+}
+
+// The sweep geometry of every pixel of a camera.
 struct SweepRays {
     std::vector<Vec3f> ray;
-    std::vector<float> inverse_near, inverse_own;  // 0 where the pixel is not swept
+    std::vector<float> inverse_near, inverse_own;
     float inverse_far = 0;
 };
 
-SweepRays sweepRays(const LightField& lf, int ref, const AnalysisSettings& settings) {
-    const View& view = lf.views[ref];
+SweepRays sweepRays(const View& view, const AnalysisSettings& settings, double sweep_far) {
     const Camera& cam = view.camera();
     const std::size_t n = std::size_t(cam.width) * cam.height;
     SweepRays s;
     s.ray.resize(n);
-    s.inverse_near.assign(n, 0.0f);
-    s.inverse_own.assign(n, 0.0f);
-    s.inverse_far = float(1.0 / sweepFar(lf));
+    s.inverse_near.resize(n);
+    s.inverse_own.resize(n);
+    s.inverse_far = float(1.0 / sweep_far);
     for (int y = 0; y < cam.height; ++y) {
         for (int x = 0; x < cam.width; ++x) {
             const std::size_t p = std::size_t(y) * cam.width + x;
-            s.ray[p] = cam.unprojectCamera({x + 0.5, y + 0.5}, 1.0).cast<float>();
-            const float z = view.depth.pixels[p];
-            if (!isValidDepth(z)) continue;
-            const float near = 1.0f / (float(settings.near_factor) * z);
-            if (!(near > s.inverse_far)) continue;
-            s.inverse_near[p] = near;
-            s.inverse_own[p] = 1.0f / z;
+            const SweepPoint point = sweepPointOf(view, x, y, settings, s.inverse_far);
+            s.ray[p] = point.ray;
+            s.inverse_near[p] = point.inverse_near;
+            s.inverse_own[p] = point.inverse_own;
         }
     }
     return s;
@@ -221,25 +284,22 @@ float inverseAt(const SweepRays& rays, std::size_t p, float s) {
     return rays.inverse_near[p] + (rays.inverse_far - rays.inverse_near[p]) * s;
 }
 
-// Every neighbour's patch costs for per-pixel inverse depths (0: not judged), into
-// costs[j · pixels + p].
+// Every neighbour's patch costs at a list of pixels for per-pixel inverse depths (0: not
+// judged), into costs[j · pixels.size() + i].
 class PatchCoster {
   public:
     PatchCoster(const AnalysisImage& ref_img, const ReferencePatches& ref, const SweepRays& rays)
         : m_img(ref_img), m_ref(ref), m_rays(rays) {
         const std::size_t n = std::size_t(ref_img.width) * ref_img.height;
-        for (auto& plane : m_planes) plane.resize(n);
-        for (auto& plane : m_sums) plane.resize(n);
-        m_centre.resize(n);
+        m_terms.resize(n);
+        m_sums.resize(n);
     }
 
-    // Costs are computed where `wanted` is set (everywhere without it); `inverse` must be
-    // set wherever a wanted pixel's patch reaches.
+    // `inverse` must be set wherever a wanted pixel's patch reaches.
     void costs(const std::vector<Neighbour>& neighbours, const std::vector<float>& inverse,
-               const std::vector<std::uint8_t>* wanted, std::vector<float>& out) {
+               const std::vector<std::uint32_t>& wanted, std::vector<float>& out) {
         const int w = m_img.width, h = m_img.height;
-        const std::size_t n = std::size_t(w) * h;
-        out.assign(n * neighbours.size(), kNotJudged);
+        out.assign(wanted.size() * neighbours.size(), kNotJudged);
         // Only the band of rows with points to warp, and the rows their patches reach: rows
         // beyond hold no samples, so sums over the band alone equal sums over the image.
         int first = h, last = -1;
@@ -250,59 +310,84 @@ class PatchCoster {
                 last = y;
             }
         }
-        if (last < 0) return;
+        if (last < 0 || wanted.empty()) return;
         const int band_lo = std::max(0, first - kPatchRadius);
         const int band_hi = std::min(h, last + kPatchRadius + 1);
         const std::size_t offset = std::size_t(band_lo) * w;
         const std::size_t band_n = std::size_t(band_hi - band_lo) * w;
+        // Box sums cost a few operations per plane and pixel of the band; summing a wanted
+        // pixel's patch directly, 25 per plane: the sweep's few candidates go the second way.
+        const bool direct = wanted.size() * 25 < band_n * 4;
         for (std::size_t j = 0; j < neighbours.size(); ++j) {
-            const Neighbour& nb = neighbours[j];
-            for (std::size_t i = 0; i < band_n; ++i) {
-                const std::size_t p = offset + i;
-                float u, v, s[4];
-                const bool seen = inverse[p] > 0 && nb.project(m_rays.ray[p], inverse[p], u, v);
-                m_centre[p] = seen;
-                if (!seen) {
-                    for (auto& plane : m_planes) plane[i] = 0;
-                    continue;
-                }
-                nb.sample(u, v, s);
-                m_planes[0][i] = 1;
-                m_planes[1][i] = s[0];
-                m_planes[2][i] = s[0] * s[0];
-                m_planes[3][i] = s[0] * m_img.luma[p];
-                m_planes[4][i] = s[1];
-                m_planes[5][i] = s[2];
-                m_planes[6][i] = s[3];
-            }
-            for (int c = 0; c < 7; ++c) {
-                boxSum(m_planes[c], m_sums[c], w, band_hi - band_lo, m_rows);
-            }
-            float* dst = &out[j * n];
-            for (int y = first; y <= last; ++y) {
-                const int count_y = windowCount(y, h);
-                for (int x = 0; x < w; ++x) {
-                    const std::size_t p = std::size_t(y) * w + x;
-                    const std::size_t i = p - offset;
-                    const float seen = m_sums[0][i];
-                    if ((wanted && !(*wanted)[p]) || !m_centre[p] ||
-                        seen < kMinCoverage * float(windowCount(x, w) * count_y))
-                        continue;
-                    const float sums[6] = {m_sums[1][i], m_sums[2][i], m_sums[3][i],
-                                           m_sums[4][i], m_sums[5][i], m_sums[6][i]};
-                    dst[p] = patchCost(seen, sums, m_ref, p);
+            warp(neighbours[j], inverse, offset, band_n);
+            float* dst = &out[j * wanted.size()];
+            if (direct) {
+                sumPatches(inverse, offset, band_lo, band_hi, wanted, dst);
+            } else {
+                boxSum(m_terms, m_sums, w, band_hi - band_lo, m_rows);
+                for (std::size_t k = 0; k < wanted.size(); ++k) {
+                    const std::size_t p = wanted[k], i = p - offset;
+                    const int x = int(p % std::size_t(w)), y = int(p / std::size_t(w));
+                    dst[k] = judged(m_sums[i], inverse[p] > 0 && m_terms[i].v[0] > 0, x, y, p);
                 }
             }
         }
     }
 
   private:
+    // The band's points warped into a neighbour: what each adds to the sums of its patches.
+    void warp(const Neighbour& nb, const std::vector<float>& inverse, std::size_t offset,
+              std::size_t band_n) {
+        for (std::size_t i = 0; i < band_n; ++i) {
+            const std::size_t p = offset + i;
+            float u, v, s[4];
+            PatchTerms& t = m_terms[i];
+            if (!(inverse[p] > 0 && nb.project(m_rays.ray[p], inverse[p], u, v))) {
+                t = PatchTerms();
+                continue;
+            }
+            nb.sample(u, v, s);
+            t.v[0] = 1;
+            t.v[1] = s[0];
+            t.v[2] = s[0] * s[0];
+            t.v[3] = s[0] * m_img.lrgb[p][0];
+            t.v[4] = s[1];
+            t.v[5] = s[2];
+            t.v[6] = s[3];
+        }
+    }
+
+    // The wanted pixels' patch sums, each over its own window.
+    void sumPatches(const std::vector<float>& inverse, std::size_t offset, int band_lo,
+                    int band_hi, const std::vector<std::uint32_t>& wanted, float* dst) const {
+        const int w = m_img.width;
+        for (std::size_t k = 0; k < wanted.size(); ++k) {
+            const std::size_t p = wanted[k];
+            const int x = int(p % std::size_t(w)), y = int(p / std::size_t(w));
+            PatchTerms sums;
+            const int x0 = std::max(0, x - kPatchRadius), x1 = std::min(w - 1, x + kPatchRadius);
+            const int y0 = std::max(band_lo, y - kPatchRadius);
+            const int y1 = std::min(band_hi - 1, y + kPatchRadius);
+            for (int qy = y0; qy <= y1; ++qy) {
+                for (int qx = x0; qx <= x1; ++qx) {
+                    sums += m_terms[std::size_t(qy) * w + qx - offset];
+                }
+            }
+            dst[k] = judged(sums, inverse[p] > 0 && m_terms[p - offset].v[0] > 0, x, y, p);
+        }
+    }
+
+    // A pixel's cost from its patch sums, if the neighbour sees its centre and enough of it.
+    float judged(const PatchTerms& sums, bool centre_seen, int x, int y, std::size_t p) const {
+        const float window = float(windowCount(x, m_img.width) * windowCount(y, m_img.height));
+        if (!centre_seen || sums.v[0] < kMinCoverage * window) return kNotJudged;
+        return patchCost(sums.v[0], sums.v + 1, m_ref.at(p));
+    }
+
     const AnalysisImage& m_img;
     const ReferencePatches& m_ref;
     const SweepRays& m_rays;
-    std::array<std::vector<float>, 7> m_planes, m_sums;
-    std::vector<std::uint8_t> m_centre;
-    std::vector<float> m_rows;
+    std::vector<PatchTerms> m_terms, m_sums, m_rows;
 };
 
 }  // namespace
@@ -312,13 +397,12 @@ AnalysisImage analysisImageOf(const View& view) {
     AnalysisImage img;
     img.width = c.width, img.height = c.height;
     const std::size_t n = c.pixelCount();
-    img.r.resize(n), img.g.resize(n), img.b.resize(n), img.luma.resize(n);
+    img.lrgb.resize(n);
     for (std::size_t p = 0; p < n; ++p) {
         const float r = linearToSrgb(std::clamp(c.pixels[3 * p], 0.0f, 1.0f));
         const float g = linearToSrgb(std::clamp(c.pixels[3 * p + 1], 0.0f, 1.0f));
         const float b = linearToSrgb(std::clamp(c.pixels[3 * p + 2], 0.0f, 1.0f));
-        img.r[p] = r, img.g[p] = g, img.b[p] = b;
-        img.luma[p] = 0.2126f * r + 0.7152f * g + 0.0722f * b;
+        img.lrgb[p] = {0.2126f * r + 0.7152f * g + 0.0722f * b, r, g, b};
     }
     return img;
 }
@@ -359,11 +443,11 @@ double sweepFar(const LightField& light_field) {
 
 SweepEvidence sweepView(const LightField& light_field, const std::vector<AnalysisImage>& images,
                         int ref, const std::vector<int>& neighbour_ids,
-                        const AnalysisSettings& settings) {
+                        const AnalysisSettings& settings, double sweep_far) {
     const AnalysisImage& img = images[ref];
     const std::size_t n = std::size_t(img.width) * img.height;
     const ReferencePatches patches = referencePatches(img);
-    const SweepRays rays = sweepRays(light_field, ref, settings);
+    const SweepRays rays = sweepRays(light_field.views[ref], settings, sweep_far);
     const std::vector<Neighbour> neighbours = neighboursOf(light_field, images, ref, neighbour_ids);
     const int count = int(neighbours.size());
 
@@ -377,14 +461,22 @@ SweepEvidence sweepView(const LightField& light_field, const std::vector<Analysi
 
     PatchCoster coster(img, patches, rays);
     std::vector<float> costs, scratch(count);
-    const auto aggregated = [&](std::size_t p) {
-        for (int j = 0; j < count; ++j) scratch[j] = costs[std::size_t(j) * n + p];
+    // The aggregated cost of the k-th of the `wanted` pixels the costs were computed at.
+    const auto aggregated = [&](const std::vector<std::uint32_t>& wanted, std::size_t k) {
+        for (int j = 0; j < count; ++j) scratch[j] = costs[std::size_t(j) * wanted.size() + k];
         return aggregate(scratch.data(), count);
     };
-    coster.costs(neighbours, rays.inverse_own, nullptr, costs);
-    for (std::size_t p = 0; p < n; ++p) {
-        if (rays.inverse_own[p] > 0) ev.own_cost[p] = aggregated(p);
-    }
+    const auto pixelsWhere = [&](auto&& keep) {
+        std::vector<std::uint32_t> pixels;
+        for (std::size_t p = 0; p < n; ++p) {
+            if (keep(p)) pixels.push_back(std::uint32_t(p));
+        }
+        return pixels;
+    };
+    const std::vector<std::uint32_t> judged =
+        pixelsWhere([&](std::size_t p) { return rays.inverse_own[p] > 0; });
+    coster.costs(neighbours, rays.inverse_own, judged, costs);
+    for (std::size_t k = 0; k < judged.size(); ++k) ev.own_cost[judged[k]] = aggregated(judged, k);
 
     // Only pixels that could become seeds are swept: textured, judged, and with an own-depth
     // cost above the gain a seed needs (costs are never negative), which leaves out most of a
@@ -404,7 +496,9 @@ SweepEvidence sweepView(const LightField& light_field, const std::vector<Analysi
                     reached[std::size_t(v) * w + u] = 1;
         }
     }
-    if (std::find(swept.begin(), swept.end(), 1) == swept.end()) return ev;
+    const std::vector<std::uint32_t> swept_pixels =
+        pixelsWhere([&](std::size_t p) { return swept[p] != 0; });
+    if (swept_pixels.empty()) return ev;
 
     std::vector<float> inverse(n, 0.0f);
     std::vector<int> best_step(n, -1);
@@ -414,10 +508,10 @@ SweepEvidence sweepView(const LightField& light_field, const std::vector<Analysi
         for (std::size_t p = 0; p < n; ++p) {
             inverse[p] = reached[p] && rays.inverse_near[p] > 0 ? inverseAt(rays, p, s) : 0.0f;
         }
-        coster.costs(neighbours, inverse, &swept, costs);
-        for (std::size_t p = 0; p < n; ++p) {
-            if (!swept[p]) continue;
-            const float cost = aggregated(p);
+        coster.costs(neighbours, inverse, swept_pixels, costs);
+        for (std::size_t i = 0; i < swept_pixels.size(); ++i) {
+            const std::uint32_t p = swept_pixels[i];
+            const float cost = aggregated(swept_pixels, i);
             if (cost < ev.best_cost[p]) {
                 ev.best_cost[p] = cost;
                 best_step[p] = k;
@@ -446,6 +540,8 @@ SweepEvidence sweepView(const LightField& light_field, const std::vector<Analysi
                     }
         }
     }
+    const std::vector<std::uint32_t> refined =
+        pixelsWhere([&](std::size_t p) { return swept[p] && best_step[p] >= 0; });
     std::vector<float> half_costs[2];
     for (int side = 0; side < 2; ++side) {
         const float shift = (side == 0 ? -0.5f : 0.5f) * step;
@@ -454,10 +550,10 @@ SweepEvidence sweepView(const LightField& light_field, const std::vector<Analysi
                              ? inverseAt(rays, p, std::clamp(position[p] + shift, 0.0f, 1.0f))
                              : 0.0f;
         }
-        coster.costs(neighbours, inverse, &swept, costs);
+        coster.costs(neighbours, inverse, refined, costs);
         half_costs[side].assign(n, kNotJudged);
-        for (std::size_t p = 0; p < n; ++p) {
-            if (swept[p] && best_step[p] >= 0) half_costs[side][p] = aggregated(p);
+        for (std::size_t k = 0; k < refined.size(); ++k) {
+            half_costs[side][refined[k]] = aggregated(refined, k);
         }
     }
     for (std::size_t p = 0; p < n; ++p) {
@@ -486,38 +582,42 @@ bool isSeed(const SweepEvidence& ev, std::size_t p, float own_depth,
 
 double seedShareOfSample(const LightField& light_field, const std::vector<AnalysisImage>& images,
                          int ref, const std::vector<int>& neighbour_ids,
-                         const AnalysisSettings& settings, int stride) {
+                         const AnalysisSettings& settings, int stride, double sweep_far) {
     const AnalysisImage& img = images[ref];
+    const View& view = light_field.views[ref];
     const int w = img.width, h = img.height;
-    const ReferencePatches patches = referencePatches(img);
-    const SweepRays rays = sweepRays(light_field, ref, settings);
+    const float inverse_far = float(1.0 / sweep_far);
     const std::vector<Neighbour> neighbours = neighboursOf(light_field, images, ref, neighbour_ids);
     const int count = int(neighbours.size());
     if (count < kMinSeeing) return 0;
-    const Image& depth = light_field.views[ref].depth;
+
+    // The sample pixel's patch: its pixels inside the image and their sweep geometry (the
+    // screening looks at a few pixels, so nothing is computed for the whole image).
+    constexpr int kSide = 2 * kPatchRadius + 1;
+    std::array<SweepPoint, kSide * kSide> window;
+    std::array<std::size_t, kSide * kSide> window_pixel;
+    int inside = 0, centre_slot = 0;
+    PatchStats stats{};
 
     // One patch cost, every window pixel warped at its own sweep parameterisation.
-    const auto patchCostAt = [&](const Neighbour& nb, int x, int y, auto&& inverse_of) {
+    const auto patchCostAt = [&](const Neighbour& nb, auto&& inverse_of) {
         float sums[7] = {0, 0, 0, 0, 0, 0, 0};
-        int inside = 0;
         bool centre = false;
-        for (int dy = -kPatchRadius; dy <= kPatchRadius; ++dy) {
-            for (int dx = -kPatchRadius; dx <= kPatchRadius; ++dx) {
-                const int qx = x + dx, qy = y + dy;
-                if (qx < 0 || qy < 0 || qx >= w || qy >= h) continue;
-                ++inside;
-                const std::size_t q = std::size_t(qy) * w + qx;
-                const float inv = inverse_of(q);
-                float u, v, s[4];
-                if (!(inv > 0) || !nb.project(rays.ray[q], inv, u, v)) continue;
-                centre = centre || (dx == 0 && dy == 0);
-                nb.sample(u, v, s);
-                sums[0] += 1, sums[1] += s[0], sums[2] += s[0] * s[0];
-                sums[3] += s[0] * img.luma[q], sums[4] += s[1], sums[5] += s[2], sums[6] += s[3];
-            }
+        for (int k = 0; k < inside; ++k) {
+            const float inv = inverse_of(window[k]);
+            float u, v, s[4];
+            if (!(inv > 0) || !nb.project(window[k].ray, inv, u, v)) continue;
+            centre = centre || k == centre_slot;
+            nb.sample(u, v, s);
+            const float luma = img.lrgb[window_pixel[k]][0];
+            sums[0] += 1, sums[1] += s[0], sums[2] += s[0] * s[0];
+            sums[3] += s[0] * luma, sums[4] += s[1], sums[5] += s[2], sums[6] += s[3];
         }
         if (!centre || sums[0] < kMinCoverage * float(inside)) return kNotJudged;
-        return patchCost(sums[0], sums + 1, patches, std::size_t(y) * w + x);
+        return patchCost(sums[0], sums + 1, stats);
+    };
+    const auto inverseAlong = [&](const SweepPoint& q, float s) {
+        return q.inverse_near > 0 ? q.inverse_near + (inverse_far - q.inverse_near) * s : 0.0f;
     };
 
     const int steps = std::max(2, settings.depth_steps / 3);
@@ -525,27 +625,35 @@ double seedShareOfSample(const LightField& light_field, const std::vector<Analys
     int sampled = 0, seeds = 0;
     for (int y = stride / 2; y < h; y += stride) {
         for (int x = stride / 2; x < w; x += stride) {
-            const std::size_t p = std::size_t(y) * w + x;
-            if (!(rays.inverse_near[p] > 0) || patches.sigma_luma[p] < settings.min_texture)
-                continue;
+            const SweepPoint centre = sweepPointOf(view, x, y, settings, inverse_far);
+            if (!(centre.inverse_near > 0)) continue;
+            stats = patchStatsAt(img, x, y);
+            if (stats.sigma_luma < settings.min_texture) continue;
             ++sampled;
+            inside = 0;
+            for (int qy = y - kPatchRadius; qy <= y + kPatchRadius; ++qy) {
+                for (int qx = x - kPatchRadius; qx <= x + kPatchRadius; ++qx) {
+                    if (qx < 0 || qy < 0 || qx >= w || qy >= h) continue;
+                    if (qx == x && qy == y) centre_slot = inside;
+                    window_pixel[inside] = std::size_t(qy) * w + qx;
+                    window[inside++] = sweepPointOf(view, qx, qy, settings, inverse_far);
+                }
+            }
             for (int j = 0; j < count; ++j) {
-                scratch[j] = patchCostAt(neighbours[j], x, y,
-                                         [&](std::size_t q) { return rays.inverse_own[q]; });
+                scratch[j] =
+                    patchCostAt(neighbours[j], [](const SweepPoint& q) { return q.inverse_own; });
             }
             const float own = aggregate(scratch.data(), count);
             if (!(own < kNotJudged) || own < float(settings.min_cost_gain)) continue;
             float best = kNotJudged, best_inverse = 0;
             for (int k = 0; k < steps; ++k) {
                 const float s = float(k) / float(steps - 1);
-                const auto at = [&](std::size_t q) {
-                    return rays.inverse_near[q] > 0 ? inverseAt(rays, q, s) : 0.0f;
-                };
-                for (int j = 0; j < count; ++j) scratch[j] = patchCostAt(neighbours[j], x, y, at);
+                const auto at = [&](const SweepPoint& q) { return inverseAlong(q, s); };
+                for (int j = 0; j < count; ++j) scratch[j] = patchCostAt(neighbours[j], at);
                 const float cost = aggregate(scratch.data(), count);
-                if (cost < best) best = cost, best_inverse = at(p);
+                if (cost < best) best = cost, best_inverse = at(centre);
             }
-            const float own_depth = depth.pixels[p];
+            const float own_depth = view.depth.at(x, y);
             if (best < float(settings.max_best_cost) &&
                 own - best > float(settings.min_cost_gain) &&
                 1.0f / best_inverse > float(settings.min_depth_ratio) * own_depth)

@@ -6,6 +6,7 @@
 // means; over neighbours it is the mean of the best half of those that see the point (at
 // least two).
 
+#include <array>
 #include <vector>
 
 #include "odibr/lightfield.h"
@@ -13,10 +14,10 @@
 
 namespace odibr::vd {
 
-// Display-encoded planes of one input.
+// One input, display-encoded: per pixel luma, r, g, b (interleaved for bilinear samples).
 struct AnalysisImage {
     int width = 0, height = 0;
-    std::vector<float> r, g, b, luma;
+    std::vector<std::array<float, 4>> lrgb;
 };
 [[nodiscard]] AnalysisImage analysisImageOf(const View& view);
 
@@ -39,11 +40,12 @@ struct SweepEvidence {
     std::vector<float> best_depth;  // where it was found (sub-step), 0 where not judged
 };
 
-// `images` is indexed by camera and must hold `ref` and its neighbours.
+// `images` is indexed by camera and must hold `ref` and its neighbours; `sweep_far` is
+// sweepFar(light_field).
 [[nodiscard]] SweepEvidence sweepView(const LightField& light_field,
                                       const std::vector<AnalysisImage>& images, int ref,
                                       const std::vector<int>& neighbours,
-                                      const AnalysisSettings& settings);
+                                      const AnalysisSettings& settings, double sweep_far);
 
 // Whether a pixel's evidence makes it a seed of the flag.
 [[nodiscard]] bool isSeed(const SweepEvidence& evidence, std::size_t pixel, float own_depth,
@@ -54,6 +56,7 @@ struct SweepEvidence {
 [[nodiscard]] double seedShareOfSample(const LightField& light_field,
                                        const std::vector<AnalysisImage>& images, int ref,
                                        const std::vector<int>& neighbours,
-                                       const AnalysisSettings& settings, int stride);
+                                       const AnalysisSettings& settings, int stride,
+                                       double sweep_far);
 
 }  // namespace odibr::vd

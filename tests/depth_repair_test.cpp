@@ -107,6 +107,33 @@ TEST(DepthRepair, ExactStepsAreRecognisedAndLeftAsTheyAre) {
     EXPECT_EQ(soft.views[0].depth.pixels, blurred.pixels);
 }
 
+// Exact depth where two steeply slanted planes meet (a wall seen at a grazing angle beside a
+// step, whose inverse depth changes by a fifth of the step from pixel to pixel): the step still
+// lies between two pixels, each side straight, and nothing is repaired.
+TEST(DepthRepair, ExactStepsBetweenSteepPlanesAreSharp) {
+    View v = stepView();
+    for (int y = 0; y < kSize; ++y) {
+        for (int x = 0; x < kSize; ++x) {
+            const float inverse =
+                x < kSize / 2 ? 1.6f - 0.02f * float(x) : 0.85f - 0.02f * float(x - kSize / 2);
+            v.depth.at(x, y) = 1.0f / inverse;
+        }
+    }
+    LightField lf = oneView(v);
+    const Image before = lf.views[0].depth;
+    const std::vector<DepthRepairStats> stats = repairDepth(lf);
+    EXPECT_GE(stats[0].steps, std::size_t(kSize));
+    EXPECT_EQ(stats[0].sharpShare(), 1.0);
+    EXPECT_FALSE(stats[0].repaired);
+    EXPECT_EQ(lf.views[0].depth.pixels, before.pixels);
+
+    // The same step blurred is soft: its sides bend.
+    InputFaults blur;
+    blur.depth_blur_px = 1.0;
+    applyInputFaults(lf.views[0], 0, 0, blur);
+    EXPECT_LT(repairDepth(lf)[0].sharpShare(), 0.1);
+}
+
 // A render's inputs: the same light field, not a copy, where nothing is to be repaired.
 TEST(DepthRepair, InputsWithoutSoftEdgesAreTheLightFieldItself) {
     const auto exact = std::make_shared<const LightField>(oneView(stepView()));

@@ -18,6 +18,9 @@ namespace {
 constexpr int kRun = 5;  // the length of the runs tested for linearity
 // Under Auto, fewer steps than this tell nothing about a camera's edges.
 constexpr std::size_t kMinSteps = 64;
+// A step's side is straight when its three pixels bend by at most this share of the step (a
+// blur of σ 1 px bends the side beside the step by ≈ 45 % of it, σ 1.5 by ≈ 35 %).
+constexpr float kStraightSide = 0.1f;
 // A thin object's true inverse depth may lie up to this many times the rise of its blurred
 // peak above the background (a 3-pixel line under a blur of σ 1.5 keeps 38 % of it).
 constexpr float kThinReach = 3.0f;
@@ -218,12 +221,19 @@ struct RampAnalysis {
 };
 
 // The steps of more than `threshold` between 4-neighbours, and those of them sharp: the step
-// makes at least 80 % of the rise over the pixel before and after it (a ramp spreads it over
-// several). Rises against the step's sign (a one-pixel line) do not count; a step as large as
-// the differences on both sides of it is a grazing plane's, no edge.
+// makes at least 80 % of the rise over the pixel before and after it, or each side of it is
+// straight in inverse depth over its three pixels (two planes meeting: exact depth beside a
+// slanted surface, whose own rise may be large); a ramp spreads the step over several pixels
+// and bends both sides. Rises against the step's sign (a one-pixel line) do not count; a step
+// as large as the differences on both sides of it is a grazing plane's, no edge.
 void countSteps(const std::vector<float>& inverse, int w, int h, float threshold,
                 DepthRepairStats& stats) {
     const auto at = [&](int x, int y) { return inverse[std::size_t(y) * w + x]; };
+    const auto inside = [&](int x, int y) { return x >= 0 && y >= 0 && x < w && y < h; };
+    // Whether p, q, r (all with depth) lie on a line, against the size of the step beside them.
+    const auto straight = [](float p, float q, float r, float size) {
+        return p > 0 && q > 0 && r > 0 && std::abs(p - 2 * q + r) <= kStraightSide * size;
+    };
     for (const auto [dx, dy] : {std::array<int, 2>{1, 0}, std::array<int, 2>{0, 1}}) {
         for (int y = dy; y + 2 * dy < h; ++y) {
             for (int x = dx; x + 2 * dx < w; ++x) {
@@ -243,7 +253,12 @@ void countSteps(const std::vector<float>& inverse, int w, int h, float threshold
                     continue;
                 }
                 ++stats.steps;
-                stats.sharp_steps += std::abs(step) >= 0.8f * (std::abs(step) + before + after);
+                const bool sides_straight = inside(x - 2 * dx, y - 2 * dy) &&
+                                            inside(x + 3 * dx, y + 3 * dy) &&
+                                            straight(at(x - 2 * dx, y - 2 * dy), a, b, size) &&
+                                            straight(c, d, at(x + 3 * dx, y + 3 * dy), size);
+                stats.sharp_steps +=
+                    sides_straight || std::abs(step) >= 0.8f * (std::abs(step) + before + after);
             }
         }
     }

@@ -2,7 +2,6 @@
 // the user names, the cache, or screening and analysis, with the analysis cached for the next
 // render.
 
-
 #include <algorithm>
 #include <chrono>
 #include <cstdint>

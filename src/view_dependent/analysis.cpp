@@ -75,8 +75,7 @@ std::vector<ParallaxLayer> analyzeViews(const LightField& light_field,
     return layers;
 }
 
-std::vector<double> screenViews(const LightField& light_field,
-                                const AnalysisSettings& settings) {
+std::vector<double> screenViews(const LightField& light_field, const AnalysisSettings& settings) {
     AnalysisSettings screening = settings;
     screening.neighbours = std::min(settings.neighbours, kScreeningNeighbours);
     const std::vector<Camera> all = light_field.cameras();

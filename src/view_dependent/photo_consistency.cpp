@@ -358,8 +358,8 @@ class PatchCoster {
     }
 
     // The wanted pixels' patch sums, each over its own window.
-    void sumPatches(const std::vector<float>& inverse, std::size_t offset, int band_lo,
-                    int band_hi, const std::vector<std::uint32_t>& wanted, float* dst) const {
+    void sumPatches(const std::vector<float>& inverse, std::size_t offset, int band_lo, int band_hi,
+                    const std::vector<std::uint32_t>& wanted, float* dst) const {
         const int w = m_img.width;
         for (std::size_t k = 0; k < wanted.size(); ++k) {
             const std::size_t p = wanted[k];

@@ -39,6 +39,7 @@ find_package(embree 3 REQUIRED)
 find_package(PkgConfig REQUIRED)
 pkg_check_modules(OIIO REQUIRED IMPORTED_TARGET OpenImageIO)
 pkg_check_modules(OPENEXR REQUIRED IMPORTED_TARGET OpenEXR)
+pkg_check_modules(PNG REQUIRED IMPORTED_TARGET libpng)
 find_package(TBB REQUIRED)
 find_package(Eigen3 3.3 REQUIRED NO_MODULE)
 find_package(nlohmann_json 3 REQUIRED)
@@ -48,7 +49,7 @@ set(ODIBR_WARNINGS -Wall -Wextra)
 
 # The library: every module but the command line.
 file(GLOB_RECURSE ODIBR_LIB_SOURCES CONFIGURE_DEPENDS src/*.cpp)
-list(FILTER ODIBR_LIB_SOURCES EXCLUDE REGEX "/src/cli/")
+list(FILTER ODIBR_LIB_SOURCES EXCLUDE REGEX "/src/(cli|oiio_module)/")
 add_library(odibr_lib SHARED ${ODIBR_LIB_SOURCES})
 add_library(odibr::odibr ALIAS odibr_lib)
 target_include_directories(odibr_lib PUBLIC $<BUILD_INTERFACE:${PROJECT_SOURCE_DIR}/include>
@@ -61,7 +62,18 @@ target_precompile_headers(odibr_lib PRIVATE <Eigen/Core> <Eigen/Geometry> <algor
 # Only Eigen appears in the public headers; the rest stays inside the shared library.
 target_link_libraries(odibr_lib
   PUBLIC Eigen3::Eigen
-  PRIVATE embree PkgConfig::OIIO PkgConfig::OPENEXR TBB::tbb nlohmann_json::nlohmann_json)
+  PRIVATE embree PkgConfig::OPENEXR PkgConfig::PNG TBB::tbb nlohmann_json::nlohmann_json
+          ${CMAKE_DL_LIBS})
+# OpenImageIO, for the image formats odibr does not read itself, in a module the library loads
+# from its own folder on first use (src/io/oiio_module.h): linked, its few hundred shared
+# libraries would cost every process ≈ 0.4 CPU-s before main().
+add_library(odibr_oiio MODULE src/oiio_module/oiio_module.cpp)
+target_include_directories(odibr_oiio PRIVATE include src)
+target_compile_options(odibr_oiio PRIVATE ${ODIBR_WARNINGS})
+target_link_libraries(odibr_oiio PRIVATE PkgConfig::OIIO)
+set_target_properties(odibr_oiio PROPERTIES OUTPUT_NAME odibr_oiio PREFIX lib
+                                            LIBRARY_OUTPUT_DIRECTORY ${CMAKE_BINARY_DIR})
+add_dependencies(odibr_lib odibr_oiio)
 # Shared and position-independent, so that the Python module can link it too. Without
 # semantic interposition GCC still inlines calls between the library's own functions.
 set_target_properties(odibr_lib PROPERTIES
@@ -130,6 +142,7 @@ set_target_properties(odibr PROPERTIES INSTALL_RPATH "$ORIGIN/${ODIBR_BIN_TO_LIB
 install(TARGETS odibr_lib EXPORT odibrTargets
   LIBRARY DESTINATION ${CMAKE_INSTALL_LIBDIR}
   INCLUDES DESTINATION ${CMAKE_INSTALL_INCLUDEDIR})
+install(TARGETS odibr_oiio LIBRARY DESTINATION ${CMAKE_INSTALL_LIBDIR})
 install(TARGETS odibr RUNTIME DESTINATION ${CMAKE_INSTALL_BINDIR})
 install(DIRECTORY include/odibr DESTINATION ${CMAKE_INSTALL_INCLUDEDIR}
   FILES_MATCHING PATTERN "*.h")
@@ -171,7 +184,8 @@ if(ODIBR_BUILD_TESTS)
   target_include_directories(odibr_tests PRIVATE src tests)
   # The Embree wrapper's own tests call Embree directly.
   target_link_libraries(odibr_tests PRIVATE odibr_lib odibr_cli_options GTest::gtest GTest::gtest_main
-                                            nlohmann_json::nlohmann_json PkgConfig::OIIO embree)
+                                            nlohmann_json::nlohmann_json embree
+                                            PkgConfig::OPENEXR)
   target_compile_definitions(odibr_tests PRIVATE
     ODIBR_SOURCE_DIR="${CMAKE_SOURCE_DIR}"
     ODIBR_BINARY="$<TARGET_FILE:odibr>")

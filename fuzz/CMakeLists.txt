@@ -19,7 +19,10 @@ add_library(odibr_fuzz_readers STATIC
   ${CMAKE_SOURCE_DIR}/src/io/atomic_file.cpp
   ${CMAKE_SOURCE_DIR}/src/io/camera_json.cpp
   ${CMAKE_SOURCE_DIR}/src/io/depth_codec.cpp
+  ${CMAKE_SOURCE_DIR}/src/io/exr_codec.cpp
   ${CMAKE_SOURCE_DIR}/src/io/image_io.cpp
+  ${CMAKE_SOURCE_DIR}/src/io/oiio_codec.cpp
+  ${CMAKE_SOURCE_DIR}/src/io/png_codec.cpp
   ${CMAKE_SOURCE_DIR}/src/io/lightfield.cpp
   ${CMAKE_SOURCE_DIR}/src/io/yuv.cpp
   ${CMAKE_SOURCE_DIR}/src/play/pose_trace.cpp)
@@ -29,7 +32,7 @@ target_compile_options(odibr_fuzz_readers PRIVATE ${ODIBR_WARNINGS} ${ODIBR_FUZZ
                        -fsanitize=fuzzer-no-link,${ODIBR_FUZZ_SANITIZERS})
 target_link_libraries(odibr_fuzz_readers
   PUBLIC Eigen3::Eigen TBB::tbb
-  PRIVATE PkgConfig::OIIO PkgConfig::OPENEXR nlohmann_json::nlohmann_json)
+  PRIVATE PkgConfig::OPENEXR PkgConfig::PNG nlohmann_json::nlohmann_json ${CMAKE_DL_LIBS})
 
 function(odibr_fuzz_target name source)
   add_executable(${name} ${source})

@@ -11,7 +11,7 @@ set -euo pipefail
 
 packages=(
   build-essential cmake ninja-build pkg-config
-  libembree-dev libopenimageio-dev openimageio-tools libopenexr-dev libtbb-dev
+  libembree-dev libopenimageio-dev openimageio-tools libopenexr-dev libpng-dev libtbb-dev
   libeigen3-dev nlohmann-json3-dev libcli11-dev
   libopenmpi-dev openmpi-bin
 )

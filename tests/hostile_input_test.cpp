@@ -492,9 +492,8 @@ struct Outcome {
     std::map<std::string, std::uintmax_t> before, after;
 };
 
-// An odibr process costs a fraction of a second before main() (loading OpenImageIO's shared
-// libraries), so the commands of every case the test filter selects run once, side by side on
-// all cores, before the first case is checked.
+// The commands of every case the test filter selects run once, side by side on all cores,
+// before the first case is checked.
 const Outcome& outcomeOf(const std::string& name) {
     static const std::map<std::string, Outcome> outcomes = [] {
         std::set<std::string> selected;

@@ -1,5 +1,6 @@
 #pragma once
-// Image files through OpenImageIO (PNG 8/16-bit, JPEG, EXR, TIFF, ...).
+// Image files: PNG (libpng) and OpenEXR read and written by odibr itself, other formats (JPEG,
+// TIFF, ...) through OpenImageIO, loaded on first use (src/io/image_codecs.h).
 
 #include <cstddef>
 #include <cstdint>
@@ -49,7 +50,7 @@ using ImageHeaderCheck = std::function<void(const ImageHeader&)>;
 enum class SampleType { Uint8, Uint16, Float };
 // Writes values as stored (integer types: [0, 1] scaled and rounded), atomically.
 void writeImageFile(const std::filesystem::path& file, const Image& image, SampleType type);
-// The 8-bit samples writeImageFile stores for SampleType::Uint8 (OpenImageIO's conversion).
+// The 8-bit samples writeImageFile stores for SampleType::Uint8 (clamped to [0, 1], rounded).
 [[nodiscard]] std::vector<std::uint8_t> uint8Samples(const Image& image);
 
 [[nodiscard]] Image srgbDecoded(const Image& encoded);

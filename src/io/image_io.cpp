@@ -1,15 +1,15 @@
 #include "odibr/image_io.h"
 
-#include <OpenImageIO/imageio.h>
-
 #include <algorithm>
 #include <array>
+#include <cctype>
 #include <cmath>
 #include <cstdint>
 #include <cstring>
 #include <fstream>
 #include <vector>
 
+#include "image_codecs.h"
 #include "odibr/atomic_file.h"
 #include "odibr/error.h"
 
@@ -18,12 +18,6 @@ namespace odibr {
 namespace fs = std::filesystem;
 
 namespace {
-
-// OpenImageIO's messages can span lines; odibr reports one line per error.
-std::string firstLine(const std::string& text) {
-    const std::string line = text.substr(0, text.find('\n'));
-    return line.empty() ? std::string("unknown error") : line;
-}
 
 std::string sizeText(long long width, long long height) {
     return std::to_string(width) + "x" + std::to_string(height);
@@ -43,10 +37,9 @@ std::uint32_t crc32Update(std::uint32_t crc, const unsigned char* data, std::siz
     return crc;
 }
 
-// libpng (under OpenImageIO 2.4) prints its own message on stderr when a PNG is truncated or
-// corrupt, before odibr reports the error. The chunk structure of a PNG (lengths, CRCs, IHDR
-// first, IEND last) is therefore checked here first, streaming, without allocating what the
-// file declares. Files that are not PNGs are left to OpenImageIO.
+// The chunk structure of a PNG (lengths, CRCs, IHDR first, IEND last) is checked first,
+// streaming, without allocating what the file declares, so that a truncated or corrupt file is
+// refused with what is wrong with it. Files that are not PNGs are left alone.
 void checkPngChunks(const fs::path& file, const std::string& field) {
     std::ifstream in(file, std::ios::binary);
     unsigned char head[8];
@@ -91,7 +84,7 @@ void checkPngChunks(const fs::path& file, const std::string& field) {
 // OpenEXR allocates every header attribute at the size the file declares before reading it,
 // so a few bytes declaring a huge attribute cost gigabytes. The attributes of an EXR file's
 // first header are therefore checked against the bytes the file holds. Anything that does not
-// parse as such a header is left to OpenImageIO.
+// parse as such a header is left to the readers.
 void checkExrHeader(const fs::path& file, const std::string& field) {
     std::ifstream in(file, std::ios::binary);
     unsigned char head[8];
@@ -138,43 +131,22 @@ StoredImage readImageFile(const fs::path& file, const std::string& field,
     if (fs::file_size(file, ec) == 0) throw Error(file.string(), field, "", "empty file");
     checkPngChunks(file, field);
     checkExrHeader(file, field);
-    auto input = OIIO::ImageInput::open(file.string());
-    if (!input) {
-        throw Error(file.string(), field, "", "cannot read image: " + firstLine(OIIO::geterror()));
-    }
-    const OIIO::ImageSpec& spec = input->spec();
-    const std::string size = sizeText(spec.width, spec.height);
-    if (spec.width <= 0 || spec.height <= 0 || spec.nchannels <= 0 || spec.depth != 1 ||
-        spec.deep) {
-        throw Error(file.string(), field.empty() ? "size" : field + " size", size,
-                    "not a flat 2-D image");
-    }
-    const std::size_t pixels = std::size_t(spec.width) * std::size_t(spec.height);
-    if (pixels > kMaxImagePixels || pixels * std::size_t(spec.nchannels) > kMaxImageSamples) {
-        throw Error(file.string(), field.empty() ? "size" : field + " size",
-                    size + "x" + std::to_string(spec.nchannels), "image too large");
-    }
-    ImageHeader header;
-    header.width = spec.width;
-    header.height = spec.height;
-    header.channels = spec.nchannels;
-    header.is_float = spec.format.basetype == OIIO::TypeDesc::FLOAT ||
-                      spec.format.basetype == OIIO::TypeDesc::HALF ||
-                      spec.format.basetype == OIIO::TypeDesc::DOUBLE;
-    header.bits = spec.get_int_attribute("oiio:BitsPerSample", int(spec.format.size() * 8));
-    if (check) check(header);
-
-    StoredImage stored;
-    stored.is_float = header.is_float;
-    stored.bits = header.bits;
-    stored.channel_names = spec.channelnames;
-    stored.image = Image(spec.width, spec.height, spec.nchannels);
-    if (!input->read_image(0, 0, 0, spec.nchannels, OIIO::TypeDesc::FLOAT,
-                           stored.image.pixels.data())) {
-        throw Error(file.string(), field, "",
-                    "cannot decode image: " + firstLine(input->geterror()));
-    }
-    return stored;
+    const codec::Accept accept = [&](const ImageHeader& header, bool flat) {
+        const std::string size = sizeText(header.width, header.height);
+        if (header.width <= 0 || header.height <= 0 || header.channels <= 0 || !flat) {
+            throw Error(file.string(), field.empty() ? "size" : field + " size", size,
+                        "not a flat 2-D image");
+        }
+        const std::size_t pixels = std::size_t(header.width) * std::size_t(header.height);
+        if (pixels > kMaxImagePixels || pixels * std::size_t(header.channels) > kMaxImageSamples) {
+            throw Error(file.string(), field.empty() ? "size" : field + " size",
+                        size + "x" + std::to_string(header.channels), "image too large");
+        }
+        if (check) check(header);
+    };
+    if (codec::isPng(file)) return codec::readPng(file, field, accept);
+    if (codec::isExr(file)) return codec::readExr(file, field, accept);
+    return codec::readWithOiio(file, field, accept);
 }
 
 int channelEndingWith(const StoredImage& stored, const std::string& suffix) {
@@ -189,28 +161,25 @@ int channelEndingWith(const StoredImage& stored, const std::string& suffix) {
 }
 
 void writeImageFile(const fs::path& file, const Image& image, SampleType type) {
+    std::string extension = file.extension().string();
+    std::transform(extension.begin(), extension.end(), extension.begin(),
+                   [](unsigned char c) { return char(std::tolower(c)); });
     writeAtomically(file, [&](const fs::path& temporary) {
-        auto output = OIIO::ImageOutput::create(temporary.string());
-        if (!output) throw Error(file.string(), "", "", "no writer: " + OIIO::geterror());
-        const OIIO::TypeDesc format = type == SampleType::Uint8    ? OIIO::TypeDesc::UINT8
-                                      : type == SampleType::Uint16 ? OIIO::TypeDesc::UINT16
-                                                                   : OIIO::TypeDesc::FLOAT;
-        OIIO::ImageSpec spec(image.width, image.height, image.channels, format);
-        if (image.channels == 1 && type == SampleType::Float) spec.channelnames = {"Y"};
-        // No time stamp (OpenImageIO writes the current time into EXR headers otherwise), so
-        // that the same image always gives the same bytes.
-        spec.attribute("DateTime", "");
-        if (!output->open(temporary.string(), spec) ||
-            !output->write_image(OIIO::TypeDesc::FLOAT, image.pixels.data()) || !output->close()) {
-            throw Error(file.string(), "", "", "cannot write image: " + output->geterror());
+        if (extension == ".png" && type != SampleType::Float) {
+            codec::writePng(file, temporary, image, type);
+        } else if (extension == ".exr" && type == SampleType::Float) {
+            codec::writeExr(file, temporary, image);
+        } else {
+            codec::writeWithOiio(file, temporary, image, type);
         }
     });
 }
 
 std::vector<std::uint8_t> uint8Samples(const Image& image) {
     std::vector<std::uint8_t> samples(image.pixels.size());
-    OIIO::convert_pixel_values(OIIO::TypeDesc::FLOAT, image.pixels.data(), OIIO::TypeDesc::UINT8,
-                               samples.data(), int(samples.size()));
+    for (std::size_t i = 0; i < samples.size(); ++i) {
+        samples[i] = std::uint8_t(codec::quantizedSample(image.pixels[i], 255.0f));
+    }
     return samples;
 }
 

@@ -14,7 +14,6 @@
 #include <algorithm>
 #include <array>
 #include <cstring>
-#include <fstream>
 #include <vector>
 
 #include "image_codecs.h"
@@ -28,9 +27,17 @@ namespace {
 
 struct ChannelOrder {
     std::string name, layer, suffix;
-    Imf::PixelType type;
+    Imf::Channel channel;
     int special;
 };
+
+// Whether a channel of [begin, end) has this suffix (case-insensitive, as OpenImageIO compares).
+template <typename It>
+bool hasSuffix(It begin, It end, const char* suffix) {
+    return std::any_of(begin, end, [&](const ChannelOrder& c) {
+        return strcasecmp(c.suffix.c_str(), suffix) == 0;
+    });
+}
 
 // The rank of a channel's suffix in the canonical order; layers with X and Y or Z (positions,
 // normals) keep X, Y, Z together.
@@ -56,7 +63,7 @@ std::vector<ChannelOrder> canonicalChannels(const Imf::ChannelList& list) {
         const std::string name = c.name();
         const std::size_t dot = name.find_last_of('.');
         ChannelOrder o{name, dot == std::string::npos ? "" : name.substr(0, dot + 1),
-                       dot == std::string::npos ? name : name.substr(dot + 1), c.channel().type, 0};
+                       dot == std::string::npos ? name : name.substr(dot + 1), c.channel(), 0};
         channels.push_back(o);
     }
     std::stable_sort(channels.begin(), channels.end(),
@@ -64,11 +71,7 @@ std::vector<ChannelOrder> canonicalChannels(const Imf::ChannelList& list) {
     for (auto begin = channels.begin(); begin != channels.end();) {
         auto end = begin;
         while (end != channels.end() && end->layer == begin->layer) ++end;
-        const auto has = [&](const char* s) {
-            return std::any_of(begin, end, [&](const ChannelOrder& c) {
-                return strcasecmp(c.suffix.c_str(), s) == 0;
-            });
-        };
+        const auto has = [&](const char* s) { return hasSuffix(begin, end, s); };
         const bool xyz = has("X") && (has("Y") || has("Z"));
         for (auto c = begin; c != end; ++c) c->special = specialRank(c->suffix, xyz);
         std::sort(begin, end, [](const ChannelOrder& a, const ChannelOrder& b) {
@@ -81,11 +84,7 @@ std::vector<ChannelOrder> canonicalChannels(const Imf::ChannelList& list) {
 
 // Y, RY, BY (and A): luminance and chroma, which OpenEXR's RGBA interface turns into RGB(A).
 bool isLuminanceChroma(const std::vector<ChannelOrder>& channels) {
-    const auto has = [&](const char* s) {
-        return std::any_of(channels.begin(), channels.end(), [&](const ChannelOrder& c) {
-            return strcasecmp(c.suffix.c_str(), s) == 0;
-        });
-    };
+    const auto has = [&](const char* s) { return hasSuffix(channels.begin(), channels.end(), s); };
     if (channels.size() < 3 || channels.size() > 4 || !has("Y") || !has("RY") || !has("BY")) {
         return false;
     }
@@ -93,13 +92,6 @@ bool isLuminanceChroma(const std::vector<ChannelOrder>& channels) {
 }
 
 }  // namespace
-
-bool isExr(const fs::path& file) {
-    static const unsigned char kMagic[4] = {0x76, 0x2f, 0x31, 0x01};
-    unsigned char head[4];
-    std::ifstream in(file, std::ios::binary);
-    return in.read(reinterpret_cast<char*>(head), 4) && std::memcmp(head, kMagic, 4) == 0;
-}
 
 StoredImage readExr(const fs::path& file, const std::string& field, const Accept& accept) {
     StoredImage stored;
@@ -113,10 +105,9 @@ StoredImage readExr(const fs::path& file, const std::string& field, const Accept
         const bool luminance_chroma = isLuminanceChroma(channels);
         bool all_half = true, all_uint = true;
         for (const ChannelOrder& c : channels) {
-            all_half = all_half && c.type == Imf::HALF;
-            all_uint = all_uint && c.type == Imf::UINT;
-            const Imf::Channel& channel = h.channels()[c.name];
-            if (!luminance_chroma && (channel.xSampling != 1 || channel.ySampling != 1)) {
+            all_half = all_half && c.channel.type == Imf::HALF;
+            all_uint = all_uint && c.channel.type == Imf::UINT;
+            if (!luminance_chroma && (c.channel.xSampling != 1 || c.channel.ySampling != 1)) {
                 throw Error(file.string(), field, "",
                             "cannot read image: subsampled channel " + c.name);
             }
@@ -163,7 +154,7 @@ StoredImage readExr(const fs::path& file, const std::string& field, const Accept
         input.readPixels(window.min.y, window.max.y);
         // Integer channels as OpenImageIO presents them: scaled to [0, 1].
         for (std::size_t c = 0; c < channels.size(); ++c) {
-            if (channels[c].type != Imf::UINT) continue;
+            if (channels[c].channel.type != Imf::UINT) continue;
             for (std::size_t p = c; p < stored.image.pixels.size(); p += channels.size()) {
                 stored.image.pixels[p] = float(double(stored.image.pixels[p]) / 4294967295.0);
             }
@@ -171,9 +162,7 @@ StoredImage readExr(const fs::path& file, const std::string& field, const Accept
     } catch (const Error&) {
         throw;
     } catch (const std::exception& e) {
-        std::string what = e.what();
-        what = what.substr(0, what.find('\n'));
-        throw Error(file.string(), field, "", "cannot read image: " + what);
+        throw Error(file.string(), field, "", "cannot read image: " + firstLine(e.what()));
     }
     return stored;
 }
@@ -201,9 +190,7 @@ void writeExr(const fs::path& file, const fs::path& temporary, const Image& imag
         output.setFrameBuffer(frame);
         output.writePixels(image.height);
     } catch (const std::exception& e) {
-        std::string what = e.what();
-        throw Error(file.string(), "", "",
-                    "cannot write image: " + what.substr(0, what.find('\n')));
+        throw Error(file.string(), "", "", "cannot write image: " + firstLine(e.what()));
     }
 }
 

@@ -18,9 +18,6 @@ namespace odibr::codec {
 // `flat`: a 2-D image of one layer (neither a volume nor deep samples).
 using Accept = std::function<void(const ImageHeader& header, bool flat)>;
 
-[[nodiscard]] bool isPng(const std::filesystem::path& file);
-[[nodiscard]] bool isExr(const std::filesystem::path& file);
-
 [[nodiscard]] StoredImage readPng(const std::filesystem::path& file, const std::string& field,
                                   const Accept& accept);
 [[nodiscard]] StoredImage readExr(const std::filesystem::path& file, const std::string& field,
@@ -36,6 +33,12 @@ void writeExr(const std::filesystem::path& file, const std::filesystem::path& te
               const Image& image);
 void writeWithOiio(const std::filesystem::path& file, const std::filesystem::path& temporary,
                    const Image& image, SampleType type);
+
+// The first line of a library's message (they can span lines; odibr reports one per error).
+[[nodiscard]] inline std::string firstLine(const std::string& text) {
+    const std::string line = text.substr(0, text.find('\n'));
+    return line.empty() ? std::string("unknown error") : line;
+}
 
 // A [0, 1] value as the integer sample of `max` (255 or 65535): clamped, rounded half up; NaN
 // is 0.

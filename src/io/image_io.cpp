@@ -37,16 +37,27 @@ std::uint32_t crc32Update(std::uint32_t crc, const unsigned char* data, std::siz
     return crc;
 }
 
+enum class Format { Png, Exr, Other };
+
+// The format a file's first bytes announce.
+Format formatOf(const fs::path& file) {
+    static const unsigned char kPngSignature[8] = {0x89, 'P', 'N', 'G', '\r', '\n', 0x1a, '\n'};
+    static const unsigned char kExrMagic[4] = {0x76, 0x2f, 0x31, 0x01};
+    unsigned char head[8];
+    std::ifstream in(file, std::ios::binary);
+    if (!in.read(reinterpret_cast<char*>(head), 8)) return Format::Other;
+    if (std::memcmp(head, kPngSignature, 8) == 0) return Format::Png;
+    if (std::memcmp(head, kExrMagic, 4) == 0) return Format::Exr;
+    return Format::Other;
+}
+
 // The chunk structure of a PNG (lengths, CRCs, IHDR first, IEND last) is checked first,
 // streaming, without allocating what the file declares, so that a truncated or corrupt file is
-// refused with what is wrong with it. Files that are not PNGs are left alone.
+// refused with what is wrong with it.
 void checkPngChunks(const fs::path& file, const std::string& field) {
     std::ifstream in(file, std::ios::binary);
+    in.seekg(8);  // past the signature
     unsigned char head[8];
-    static const unsigned char kSignature[8] = {0x89, 'P', 'N', 'G', '\r', '\n', 0x1a, '\n'};
-    if (!in.read(reinterpret_cast<char*>(head), 8) || std::memcmp(head, kSignature, 8) != 0) {
-        return;
-    }
     const auto bigEndian = [](const unsigned char* b) {
         return std::uint32_t(b[0]) << 24 | std::uint32_t(b[1]) << 16 | std::uint32_t(b[2]) << 8 |
                std::uint32_t(b[3]);
@@ -84,12 +95,10 @@ void checkPngChunks(const fs::path& file, const std::string& field) {
 // OpenEXR allocates every header attribute at the size the file declares before reading it,
 // so a few bytes declaring a huge attribute cost gigabytes. The attributes of an EXR file's
 // first header are therefore checked against the bytes the file holds. Anything that does not
-// parse as such a header is left to the readers.
+// parse as such a header is left to the reader.
 void checkExrHeader(const fs::path& file, const std::string& field) {
     std::ifstream in(file, std::ios::binary);
-    unsigned char head[8];
-    static const unsigned char kMagic[4] = {0x76, 0x2f, 0x31, 0x01};
-    if (!in.read(reinterpret_cast<char*>(head), 8) || std::memcmp(head, kMagic, 4) != 0) return;
+    in.seekg(8);  // past the magic number and version
     std::error_code ec;
     const auto file_size = fs::file_size(file, ec);
     if (ec) return;
@@ -129,8 +138,6 @@ StoredImage readImageFile(const fs::path& file, const std::string& field,
                     fs::exists(file, ec) ? "not a regular file" : "file not found");
     }
     if (fs::file_size(file, ec) == 0) throw Error(file.string(), field, "", "empty file");
-    checkPngChunks(file, field);
-    checkExrHeader(file, field);
     const codec::Accept accept = [&](const ImageHeader& header, bool flat) {
         const std::string size = sizeText(header.width, header.height);
         if (header.width <= 0 || header.height <= 0 || header.channels <= 0 || !flat) {
@@ -144,8 +151,16 @@ StoredImage readImageFile(const fs::path& file, const std::string& field,
         }
         if (check) check(header);
     };
-    if (codec::isPng(file)) return codec::readPng(file, field, accept);
-    if (codec::isExr(file)) return codec::readExr(file, field, accept);
+    switch (formatOf(file)) {
+        case Format::Png:
+            checkPngChunks(file, field);
+            return codec::readPng(file, field, accept);
+        case Format::Exr:
+            checkExrHeader(file, field);
+            return codec::readExr(file, field, accept);
+        case Format::Other:
+            break;
+    }
     return codec::readWithOiio(file, field, accept);
 }
 

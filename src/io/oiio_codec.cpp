@@ -3,8 +3,6 @@
 
 #include <dlfcn.h>
 
-#include <mutex>
-
 #include "image_codecs.h"
 #include "io/oiio_module.h"
 #include "odibr/error.h"

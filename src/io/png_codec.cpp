@@ -8,7 +8,6 @@
 #include <csetjmp>
 #include <cstdio>
 #include <cstring>
-#include <fstream>
 #include <vector>
 
 #include "image_codecs.h"
@@ -110,13 +109,6 @@ std::vector<std::string> channelNames(int channels) {
 }
 
 }  // namespace
-
-bool isPng(const fs::path& file) {
-    static const unsigned char kSignature[8] = {0x89, 'P', 'N', 'G', '\r', '\n', 0x1a, '\n'};
-    unsigned char head[8];
-    std::ifstream in(file, std::ios::binary);
-    return in.read(reinterpret_cast<char*>(head), 8) && std::memcmp(head, kSignature, 8) == 0;
-}
 
 StoredImage readPng(const fs::path& file, const std::string& field, const Accept& accept) {
     const auto fail = [&](const std::string& what, const char* message) {

@@ -4,17 +4,10 @@
 
 #include <type_traits>
 
+#include "io/image_codecs.h"
 #include "io/oiio_module.h"
 
-namespace {
-
-// OpenImageIO's messages can span lines; odibr reports one line per error.
-std::string firstLine(const std::string& text) {
-    const std::string line = text.substr(0, text.find('\n'));
-    return line.empty() ? std::string("unknown error") : line;
-}
-
-}  // namespace
+using odibr::codec::firstLine;
 
 extern "C" {
 

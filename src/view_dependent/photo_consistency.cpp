@@ -20,7 +20,6 @@ constexpr double kReflectedReach = 4;    // the sweep's far end over the farthes
 // What a warped pixel adds to its patches' sums: seen (1 or 0), luma, luma², luma × the
 // reference's luma, r, g, b, and a pad that keeps the terms of a pixel in one aligned block.
 struct PatchTerms {
-    static constexpr int kCount = 7;
     alignas(32) float v[8] = {0, 0, 0, 0, 0, 0, 0, 0};
 
     PatchTerms& operator+=(const PatchTerms& o) {
@@ -252,44 +251,34 @@ SweepPoint sweepPointOf(const View& view, int x, int y, const AnalysisSettings& 
     return point;
 }
 
-// The sweep geometry of every pixel of a camera.
-struct SweepRays {
-    std::vector<Vec3f> ray;
-    std::vector<float> inverse_near, inverse_own;
-    float inverse_far = 0;
-};
-
-SweepRays sweepRays(const View& view, const AnalysisSettings& settings, double sweep_far) {
-    const Camera& cam = view.camera();
-    const std::size_t n = std::size_t(cam.width) * cam.height;
-    SweepRays s;
-    s.ray.resize(n);
-    s.inverse_near.resize(n);
-    s.inverse_own.resize(n);
-    s.inverse_far = float(1.0 / sweep_far);
-    for (int y = 0; y < cam.height; ++y) {
-        for (int x = 0; x < cam.width; ++x) {
-            const std::size_t p = std::size_t(y) * cam.width + x;
-            const SweepPoint point = sweepPointOf(view, x, y, settings, s.inverse_far);
-            s.ray[p] = point.ray;
-            s.inverse_near[p] = point.inverse_near;
-            s.inverse_own[p] = point.inverse_own;
-        }
-    }
-    return s;
+// The inverse depth at sweep position s in [0, 1] along a pixel's sweep; 0 where it is not
+// swept.
+float inverseAlong(const SweepPoint& point, float inverse_far, float s) {
+    return point.inverse_near > 0 ? point.inverse_near + (inverse_far - point.inverse_near) * s
+                                  : 0.0f;
 }
 
-// The inverse depth of sweep position s in [0, 1] for pixel p.
-float inverseAt(const SweepRays& rays, std::size_t p, float s) {
-    return rays.inverse_near[p] + (rays.inverse_far - rays.inverse_near[p]) * s;
+// The sweep geometry of every pixel of a camera.
+std::vector<SweepPoint> sweepPoints(const View& view, const AnalysisSettings& settings,
+                                    float inverse_far) {
+    const Camera& cam = view.camera();
+    std::vector<SweepPoint> points(std::size_t(cam.width) * cam.height);
+    for (int y = 0; y < cam.height; ++y) {
+        for (int x = 0; x < cam.width; ++x) {
+            points[std::size_t(y) * cam.width + x] =
+                sweepPointOf(view, x, y, settings, inverse_far);
+        }
+    }
+    return points;
 }
 
 // Every neighbour's patch costs at a list of pixels for per-pixel inverse depths (0: not
 // judged), into costs[j · pixels.size() + i].
 class PatchCoster {
   public:
-    PatchCoster(const AnalysisImage& ref_img, const ReferencePatches& ref, const SweepRays& rays)
-        : m_img(ref_img), m_ref(ref), m_rays(rays) {
+    PatchCoster(const AnalysisImage& ref_img, const ReferencePatches& ref,
+                const std::vector<SweepPoint>& points)
+        : m_img(ref_img), m_ref(ref), m_points(points) {
         const std::size_t n = std::size_t(ref_img.width) * ref_img.height;
         m_terms.resize(n);
         m_sums.resize(n);
@@ -342,7 +331,7 @@ class PatchCoster {
             const std::size_t p = offset + i;
             float u, v, s[4];
             PatchTerms& t = m_terms[i];
-            if (!(inverse[p] > 0 && nb.project(m_rays.ray[p], inverse[p], u, v))) {
+            if (!(inverse[p] > 0 && nb.project(m_points[p].ray, inverse[p], u, v))) {
                 t = PatchTerms();
                 continue;
             }
@@ -386,7 +375,7 @@ class PatchCoster {
 
     const AnalysisImage& m_img;
     const ReferencePatches& m_ref;
-    const SweepRays& m_rays;
+    const std::vector<SweepPoint>& m_points;
     std::vector<PatchTerms> m_terms, m_sums, m_rows;
 };
 
@@ -447,7 +436,9 @@ SweepEvidence sweepView(const LightField& light_field, const std::vector<Analysi
     const AnalysisImage& img = images[ref];
     const std::size_t n = std::size_t(img.width) * img.height;
     const ReferencePatches patches = referencePatches(img);
-    const SweepRays rays = sweepRays(light_field.views[ref], settings, sweep_far);
+    const float inverse_far = float(1.0 / sweep_far);
+    const std::vector<SweepPoint> points =
+        sweepPoints(light_field.views[ref], settings, inverse_far);
     const std::vector<Neighbour> neighbours = neighboursOf(light_field, images, ref, neighbour_ids);
     const int count = int(neighbours.size());
 
@@ -459,7 +450,7 @@ SweepEvidence sweepView(const LightField& light_field, const std::vector<Analysi
     ev.best_depth.assign(n, 0.0f);
     if (count < kMinSeeing) return ev;
 
-    PatchCoster coster(img, patches, rays);
+    PatchCoster coster(img, patches, points);
     std::vector<float> costs, scratch(count);
     // The aggregated cost of the k-th of the `wanted` pixels the costs were computed at.
     const auto aggregated = [&](const std::vector<std::uint32_t>& wanted, std::size_t k) {
@@ -473,9 +464,11 @@ SweepEvidence sweepView(const LightField& light_field, const std::vector<Analysi
         }
         return pixels;
     };
+    std::vector<float> inverse(n);
+    for (std::size_t p = 0; p < n; ++p) inverse[p] = points[p].inverse_own;
     const std::vector<std::uint32_t> judged =
-        pixelsWhere([&](std::size_t p) { return rays.inverse_own[p] > 0; });
-    coster.costs(neighbours, rays.inverse_own, judged, costs);
+        pixelsWhere([&](std::size_t p) { return inverse[p] > 0; });
+    coster.costs(neighbours, inverse, judged, costs);
     for (std::size_t k = 0; k < judged.size(); ++k) ev.own_cost[judged[k]] = aggregated(judged, k);
 
     // Only pixels that could become seeds are swept: textured, judged, and with an own-depth
@@ -484,7 +477,7 @@ SweepEvidence sweepView(const LightField& light_field, const std::vector<Analysi
     const int w = img.width, h = img.height;
     std::vector<std::uint8_t> swept(n, 0), reached(n, 0);
     for (std::size_t p = 0; p < n; ++p) {
-        swept[p] = rays.inverse_near[p] > 0 && ev.texture[p] >= float(settings.min_texture) &&
+        swept[p] = points[p].inverse_near > 0 && ev.texture[p] >= float(settings.min_texture) &&
                    ev.own_cost[p] < kNotJudged && ev.own_cost[p] > float(settings.min_cost_gain);
     }
     for (int y = 0; y < h; ++y) {
@@ -500,13 +493,12 @@ SweepEvidence sweepView(const LightField& light_field, const std::vector<Analysi
         pixelsWhere([&](std::size_t p) { return swept[p] != 0; });
     if (swept_pixels.empty()) return ev;
 
-    std::vector<float> inverse(n, 0.0f);
     std::vector<int> best_step(n, -1);
     const int steps = std::max(2, settings.depth_steps);
     for (int k = 0; k < steps; ++k) {
         const float s = float(k) / float(steps - 1);
         for (std::size_t p = 0; p < n; ++p) {
-            inverse[p] = reached[p] && rays.inverse_near[p] > 0 ? inverseAt(rays, p, s) : 0.0f;
+            inverse[p] = reached[p] ? inverseAlong(points[p], inverse_far, s) : 0.0f;
         }
         coster.costs(neighbours, inverse, swept_pixels, costs);
         for (std::size_t i = 0; i < swept_pixels.size(); ++i) {
@@ -546,8 +538,9 @@ SweepEvidence sweepView(const LightField& light_field, const std::vector<Analysi
     for (int side = 0; side < 2; ++side) {
         const float shift = (side == 0 ? -0.5f : 0.5f) * step;
         for (std::size_t p = 0; p < n; ++p) {
-            inverse[p] = position[p] >= 0 && rays.inverse_near[p] > 0
-                             ? inverseAt(rays, p, std::clamp(position[p] + shift, 0.0f, 1.0f))
+            inverse[p] = position[p] >= 0
+                             ? inverseAlong(points[p], inverse_far,
+                                            std::clamp(position[p] + shift, 0.0f, 1.0f))
                              : 0.0f;
         }
         coster.costs(neighbours, inverse, refined, costs);
@@ -567,7 +560,7 @@ SweepEvidence sweepView(const LightField& light_field, const std::vector<Analysi
         }
         ev.best_cost[p] = std::min({c, l, r});
         const float s = std::clamp(position[p] + 0.5f * offset * step, 0.0f, 1.0f);
-        ev.best_depth[p] = 1.0f / inverseAt(rays, p, s);
+        ev.best_depth[p] = 1.0f / inverseAlong(points[p], inverse_far, s);
     }
     return ev;
 }
@@ -616,9 +609,6 @@ double seedShareOfSample(const LightField& light_field, const std::vector<Analys
         if (!centre || sums[0] < kMinCoverage * float(inside)) return kNotJudged;
         return patchCost(sums[0], sums + 1, stats);
     };
-    const auto inverseAlong = [&](const SweepPoint& q, float s) {
-        return q.inverse_near > 0 ? q.inverse_near + (inverse_far - q.inverse_near) * s : 0.0f;
-    };
 
     const int steps = std::max(2, settings.depth_steps / 3);
     std::vector<float> scratch(count);
@@ -636,7 +626,9 @@ double seedShareOfSample(const LightField& light_field, const std::vector<Analys
                     if (qx < 0 || qy < 0 || qx >= w || qy >= h) continue;
                     if (qx == x && qy == y) centre_slot = inside;
                     window_pixel[inside] = std::size_t(qy) * w + qx;
-                    window[inside++] = sweepPointOf(view, qx, qy, settings, inverse_far);
+                    window[inside++] = qx == x && qy == y
+                                           ? centre
+                                           : sweepPointOf(view, qx, qy, settings, inverse_far);
                 }
             }
             for (int j = 0; j < count; ++j) {
@@ -648,7 +640,9 @@ double seedShareOfSample(const LightField& light_field, const std::vector<Analys
             float best = kNotJudged, best_inverse = 0;
             for (int k = 0; k < steps; ++k) {
                 const float s = float(k) / float(steps - 1);
-                const auto at = [&](const SweepPoint& q) { return inverseAlong(q, s); };
+                const auto at = [&](const SweepPoint& q) {
+                    return inverseAlong(q, inverse_far, s);
+                };
                 for (int j = 0; j < count; ++j) scratch[j] = patchCostAt(neighbours[j], at);
                 const float cost = aggregate(scratch.data(), count);
                 if (cost < best) best = cost, best_inverse = at(centre);

@@ -67,11 +67,23 @@ struct Camera {
         return projection == Projection::Equirectangular && hor_max_deg - hor_min_deg >= 360.0;
     }
 
-    // Camera-frame direction through a pixel: (x, y, 1) for perspective, unit for ERP.
-    [[nodiscard]] Vec3d directionCamera(const Vec2d& px) const;
+    // Camera-frame direction through a pixel: (x, y, 1) for perspective, unit for ERP. The
+    // pinhole without distortion is inline: the renderers' inner loops call it per pixel.
+    [[nodiscard]] Vec3d directionCamera(const Vec2d& px) const {
+        if (projection == Projection::Perspective && distortion.isZero()) {
+            return {(px.x() - cx) / fx, (px.y() - cy) / fy, 1.0};
+        }
+        return directionCameraModelled(px);
+    }
     // Pixel of a camera-frame point, or nothing when the point is behind the camera or outside
     // the projection's angular domain (image bounds are not checked).
-    [[nodiscard]] std::optional<Vec2d> projectCamera(const Vec3d& p) const;
+    [[nodiscard]] std::optional<Vec2d> projectCamera(const Vec3d& p) const {
+        if (projection != Projection::Perspective) return projectEquirectangular(p);
+        if (!(p.z() > 0)) return std::nullopt;
+        const Vec2d n(p.x() / p.z(), p.y() / p.z());
+        const Vec2d d = distortion.isZero() ? n : distortion.distort(n);
+        return Vec2d{fx * d.x() + cx, fy * d.y() + cy};
+    }
     // The value a depth map of this camera stores for a camera-frame point.
     [[nodiscard]] double depthOf(const Vec3d& p) const {
         return projection == Projection::Perspective ? p.z() : p.norm();
@@ -99,6 +111,11 @@ struct Camera {
     // A pixel position where the lens distortion cannot be inverted (no ray, or a ray beyond a
     // fold of the model), or nothing when every pixel has its one ray.
     [[nodiscard]] std::optional<Vec2d> distortionFold() const;
+
+  private:
+    // directionCamera() with a lens distortion or for ERP; projectCamera() for ERP.
+    [[nodiscard]] Vec3d directionCameraModelled(const Vec2d& px) const;
+    [[nodiscard]] std::optional<Vec2d> projectEquirectangular(const Vec3d& p) const;
 };
 
 }  // namespace odibr

@@ -75,7 +75,7 @@ std::optional<Vec2d> Camera::distortionFold() const {
     return std::nullopt;
 }
 
-Vec3d Camera::directionCamera(const Vec2d& px) const {
+Vec3d Camera::directionCameraModelled(const Vec2d& px) const {
     if (projection == Projection::Perspective) {
         const Vec2d n = distortion.undistort({(px.x() - cx) / fx, (px.y() - cy) / fy});
         return {n.x(), n.y(), 1.0};
@@ -85,13 +85,7 @@ Vec3d Camera::directionCamera(const Vec2d& px) const {
     return {-std::cos(theta) * std::sin(phi), -std::sin(theta), std::cos(theta) * std::cos(phi)};
 }
 
-std::optional<Vec2d> Camera::projectCamera(const Vec3d& p) const {
-    if (projection == Projection::Perspective) {
-        if (!(p.z() > 0)) return std::nullopt;
-        const Vec2d n(p.x() / p.z(), p.y() / p.z());
-        const Vec2d d = distortion.isZero() ? n : distortion.distort(n);
-        return Vec2d{fx * d.x() + cx, fy * d.y() + cy};
-    }
+std::optional<Vec2d> Camera::projectEquirectangular(const Vec3d& p) const {
     const double horizontal = std::hypot(p.x(), p.z());
     if (horizontal == 0 && p.y() == 0) return std::nullopt;
     // atan2 gives (−180°, 180°]; the image's longitudes may lie anywhere (e.g. [90°, 270°]):

@@ -80,6 +80,8 @@ bool readRows(PngState& state, png_bytep* rows) {
     return true;
 }
 
+constexpr int kPngCompressionLevel = 2;
+
 bool writeRows(PngState& state, const PngLayout& layout, png_bytep* rows) {
     if (setjmp(png_jmpbuf(state.png))) return false;
     static const int kColourTypes[5] = {0, PNG_COLOR_TYPE_GRAY, PNG_COLOR_TYPE_GRAY_ALPHA,
@@ -88,6 +90,9 @@ bool writeRows(PngState& state, const PngLayout& layout, png_bytep* rows) {
     png_set_IHDR(state.png, state.info, layout.width, layout.height, layout.bits,
                  kColourTypes[layout.channels], PNG_INTERLACE_NONE, PNG_COMPRESSION_TYPE_DEFAULT,
                  PNG_FILTER_TYPE_DEFAULT);
+    // zlib's level 6 (libpng's default) costs three times level 2 for files a few per cent
+    // smaller: renders write two PNGs a view.
+    png_set_compression_level(state.png, kPngCompressionLevel);
     png_write_info(state.png, state.info);
     if (layout.bits == 16) png_set_swap(state.png);
     png_write_image(state.png, rows);

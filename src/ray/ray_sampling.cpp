@@ -95,33 +95,39 @@ bool sampleOnSurface(const View& view, const SurfelSet& surfels, unsigned surfel
     const Vec3d plane_normal = cam.R_wc.transpose() * surfels.normal(surfel).cast<double>();
     const double plane = plane_point.dot(plane_normal);
     const float own_depth = float(cam.depthOf(plane_point));
-    // Which of the 4 × 4 pixels around (x0, y0) lie on the surfel's plane.
-    bool on[4][4];
+    // Which of the 4 × 4 pixels around (x0, y0) lie on the surfel's plane: the inner 2 × 2
+    // first, the outer ring only where the bicubic may use it (all of the inner ones on).
+    bool on[4][4] = {};
     int x_of[4];
-    bool all_on = true;
     for (int i = 0; i < 4; ++i) {
         int x = x0 - 1 + i;
         if (cam.hasFullLongitude()) x = (x + cam.width) % cam.width;
         x_of[i] = x;
     }
-    for (int j = 0; j < 4; ++j) {
-        const int y = y0 - 1 + j;
-        for (int i = 0; i < 4; ++i) {
-            const int x = x_of[i];
-            bool agrees = false;
-            if (x >= 0 && y >= 0 && x < cam.width && y < cam.height) {
-                // Either a small jump from the surfel's own depth or, on a slanted surface, the
-                // depth its plane predicts along this pixel's ray says whether the pixel is on
-                // the surfel's surface (the first is cheaper and robust to noisy normals).
-                const float z = view.depth.at(x, y);
-                agrees = z > 0 && sameSurface(z, own_depth, edge_threshold);
-                if (z > 0 && !agrees) {
-                    const double predicted = depthOnPlane(cam, x, y, plane_normal, plane);
-                    agrees = predicted > 0 && sameSurface(z, float(predicted), edge_threshold);
-                }
-            }
-            on[j][i] = agrees;
-            all_on = all_on && agrees;
+    const auto onPlane = [&](int i, int j) {
+        const int x = x_of[i], y = y0 - 1 + j;
+        if (x < 0 || y < 0 || x >= cam.width || y >= cam.height) return false;
+        // Either a small jump from the surfel's own depth or, on a slanted surface, the depth
+        // its plane predicts along this pixel's ray says whether the pixel is on the surfel's
+        // surface (the first is cheaper and robust to noisy normals).
+        const float z = view.depth.at(x, y);
+        if (!(z > 0)) return false;
+        if (sameSurface(z, own_depth, edge_threshold)) return true;
+        const double predicted = depthOnPlane(cam, x, y, plane_normal, plane);
+        return predicted > 0 && sameSurface(z, float(predicted), edge_threshold);
+    };
+    bool all_on = true;
+    for (int j = 1; j <= 2; ++j) {
+        for (int i = 1; i <= 2; ++i) {
+            on[j][i] = onPlane(i, j);
+            all_on = all_on && on[j][i];
+        }
+    }
+    for (int j = 0; j < 4 && all_on; ++j) {
+        for (int i = 0; i < 4 && all_on; ++i) {
+            if (i >= 1 && i <= 2 && j >= 1 && j <= 2) continue;
+            on[j][i] = onPlane(i, j);
+            all_on = on[j][i];
         }
     }
     double wx[4] = {0, 1 - ax, ax, 0}, wy[4] = {0, 1 - ay, ay, 0};

@@ -77,8 +77,9 @@ std::vector<std::uint32_t> levelsOf(const fs::path& file, const StoredImage& sto
     std::vector<std::uint32_t> levels(in.pixelCount() * std::size_t(used));
     for (std::size_t p = 0; p < in.pixelCount(); ++p) {
         for (int c = 0; c < used; ++c) {
-            const auto level =
-                std::uint32_t(std::lround(in.pixels[p * in.channels + c] * file_max));
+            // Samples are codes over the file's maximum, so never negative: rounding half up
+            // is std::lround's result without its library call.
+            const auto level = std::uint32_t(in.pixels[p * in.channels + c] * file_max + 0.5);
             if (level > declared_max) {
                 throw Error(file.string(), "camera '" + entry.camera.name + "' " + bits_key,
                             std::to_string(declared_bits),
@@ -184,22 +185,22 @@ Image loadColor(const fs::path& file, const CameraEntry& entry, std::size_t fram
         readImageFile(file, fieldOf(entry, "colour"),
                       headerCheck(file, entry, "colour", kColourChannels, bits, "BitDepthColor"));
     const Image& in = stored.image;
-    const int used = in.channels <= 2 ? 1 : 3;  // alpha is ignored
-    std::vector<float> values(in.pixelCount() * std::size_t(used));
-    if (stored.is_float) {
-        for (std::size_t p = 0; p < in.pixelCount(); ++p) {
-            for (int c = 0; c < used; ++c) values[p * used + c] = in.pixels[p * in.channels + c];
-        }
-    } else {
-        // Rescale from the declared code to [0, 1], then decode sRGB.
+    const int used = in.channels <= 2 ? 1 : 3;  // alpha is ignored; grey fills R, G and B
+    Image rgb(in.width, in.height, 3);
+    if (!stored.is_float) {
+        // Rescale from the declared code to [0, 1], then decode sRGB (finite by construction).
         const auto levels = levelsOf(file, stored, entry, bits, "BitDepthColor", used);
         const std::vector<float>& linear = srgbDecodeTable(bits);
-        for (std::size_t i = 0; i < levels.size(); ++i) values[i] = linear[levels[i]];
+        for (std::size_t p = 0; p < in.pixelCount(); ++p) {
+            for (int c = 0; c < 3; ++c) {
+                rgb.pixels[p * 3 + c] = linear[levels[p * used + (used == 1 ? 0 : c)]];
+            }
+        }
+        return rgb;
     }
-    Image rgb(in.width, in.height, 3);
     for (std::size_t p = 0; p < in.pixelCount(); ++p) {
         for (int c = 0; c < 3; ++c) {
-            const float v = values[p * used + (used == 1 ? 0 : c)];
+            const float v = in.pixels[p * in.channels + (used == 1 ? 0 : c)];
             if (!std::isfinite(v)) {
                 throw Error(file.string(),
                             fieldOf(entry, "colour") + " pixel " + std::to_string(p % in.width) +

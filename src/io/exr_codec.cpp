@@ -1,6 +1,6 @@
 // OpenEXR: the first part's data window read as float samples, its channels in OpenImageIO's
 // canonical order (by layer, then R, G, B, ... A, ... Z before other names: "R", "G", "B" for
-// colour however the file sorts them); float images written, ZIP-compressed.
+// colour however the file sorts them); float images written, ZIP-compressed (one channel: RLE).
 
 #include <ImfChannelList.h>
 #include <ImfFrameBuffer.h>
@@ -171,7 +171,10 @@ void writeExr(const fs::path& file, const fs::path& temporary, const Image& imag
     static const char* kNames[4] = {"R", "G", "B", "A"};
     try {
         Imf::Header header(image.width, image.height);
-        header.compression() = Imf::ZIP_COMPRESSION;
+        // A float depth map's mantissas barely compress: ZIP saved 17 % of a rendered 1024²
+        // map's bytes (38 % at 256²) for 8–10 times the CPU of RLE, more than the forward
+        // warper spends rendering the view. RLE still folds the runs of flat or quantised depth.
+        header.compression() = image.channels == 1 ? Imf::RLE_COMPRESSION : Imf::ZIP_COMPRESSION;
         std::vector<std::string> names;
         for (int c = 0; c < image.channels; ++c) {
             names.push_back(image.channels == 1 ? std::string("Y")

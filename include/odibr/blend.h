@@ -7,6 +7,7 @@
 #include <algorithm>
 #include <cmath>
 
+#include "odibr/depth_codec.h"
 #include "odibr/disk_window.h"
 #include "odibr/image.h"
 
@@ -41,8 +42,19 @@ constexpr double kCollinearTolerance = 0.1;
 // a relative jump within the threshold, or the four pixels on the axis through both, from
 // (x − dx, y − dy) to (x + 2dx, y + 2dy), one plane (collinear inverse depths on both sides
 // of the pair). Needing both sides keeps a single pixel of depth between two surfaces an edge.
-[[nodiscard]] bool sameSurfaceAlong(const Image& depth, int x, int y, int dx, int dy,
-                                    float threshold);
+// Inline, as both are called per pixel and neighbour by the surfel builder and the edge band.
+[[nodiscard]] inline bool sameSurfaceAlong(const Image& depth, int x, int y, int dx, int dy,
+                                           float threshold) {
+    const float z = depth.at(x, y), next = depth.at(x + dx, y + dy);
+    if (sameSurface(z, next, threshold)) return true;
+    const auto valid = [&](int px, int py) {
+        return px >= 0 && py >= 0 && px < depth.width && py < depth.height &&
+               isValidDepth(depth.at(px, py));
+    };
+    if (!valid(x - dx, y - dy) || !valid(x + 2 * dx, y + 2 * dy)) return false;
+    return inverseDepthsCollinear(depth.at(x - dx, y - dy), z, next) &&
+           inverseDepthsCollinear(z, next, depth.at(x + 2 * dx, y + 2 * dy));
+}
 
 // The z-band rule: of the samples that land on one output pixel the nearest wins, and those
 // within a relative band behind it blend with it.
@@ -57,7 +69,18 @@ constexpr double kGrazingCosine = 0.17364817766693033;  // cos 80°
 // Whether pixel (x, y) of a depth image touches a depth edge: some 8-neighbour inside the image
 // has no valid depth or lies on another surface (sameSurfaceAlong). Such a pixel's colour
 // mixes both sides.
-[[nodiscard]] bool touchesDepthEdge(const Image& depth, int x, int y, float threshold);
+[[nodiscard]] inline bool touchesDepthEdge(const Image& depth, int x, int y, float threshold) {
+    for (int ny = y - 1; ny <= y + 1; ++ny) {
+        for (int nx = x - 1; nx <= x + 1; ++nx) {
+            if (nx < 0 || ny < 0 || nx >= depth.width || ny >= depth.height) continue;
+            if (!isValidDepth(depth.at(nx, ny)) ||
+                !sameSurfaceAlong(depth, x, y, nx - x, ny - y, threshold)) {
+                return true;
+            }
+        }
+    }
+    return false;
+}
 
 // Relative weight of a colour sampled wholly from pixels that touch a depth edge: such
 // colours mix both sides of the edge and yield to clean ones of other cameras.

@@ -7,6 +7,7 @@
 #include <cmath>
 #include <limits>
 
+#include "odibr/blend.h"
 #include "odibr/depth_codec.h"
 #include "odibr/image.h"
 #include "view_dependent/photo_consistency.h"
@@ -22,9 +23,15 @@ constexpr std::size_t kMinSteps = 64;
 // blur of σ 1 px bends the side beside the step by ≈ 45 % of it, σ 1.5 by ≈ 35 %).
 constexpr float kStraightSide = 0.1f;
 // A thin object's true inverse depth may lie up to this many times the rise of its blurred
-// peak above the background (a 3-pixel line under a blur of σ 1.5 keeps 38 % of it).
+// peak above the background (a 3-pixel line under a blur of σ 1.5 keeps 38 % of it)...
 constexpr float kThinReach = 3.0f;
 constexpr int kSweepSteps = 96;
+// ... and up to this many times where no reliable pixel of the neighbourhood is as near as its
+// nearest ramp pixel, a peak of a line too thin to have reliable pixels of its own (a 1-pixel
+// line keeps 1 / (√(2π) σ) of its rise: 27 % under σ 1.5, 20 % under σ 2). The sweep takes
+// proportionally more steps there, at the same spacing.
+constexpr float kPeakReach = 5.0f;
+constexpr int kPeakSweepSteps = int(kSweepSteps * kPeakReach / kThinReach);
 constexpr float kPlateau = 0.01f;
 // The distance (pixels) at which a reliable neighbour's weight falls to e^-1/2: the nearest of a
 // side speak for it, the farther only where there are none nearer.
@@ -391,21 +398,24 @@ struct Choice {
 };
 
 // The inverse depth the neighbours' colours agree with best over a sweep of the ramp range (from
-// the farthest of the pixel's 9 × 9 neighbourhood to kThinReach times its rise above it, since a
-// thin object's blurred peak falls short of its own depth): the middle of the run of steps about
+// the farthest of the pixel's 9 × 9 neighbourhood to kThinReach times its rise above it, or
+// kPeakReach at an unconfirmed peak, since a thin object's blurred peak falls short of its own
+// depth): the middle of the run of steps about
 // the best that are as good within kPlateau (a uniformly coloured object matches over a range of
 // depths). The colour-guided side where it is about as good (the neighbours cannot tell on
 // uniform colour). 0 where neither is known.
 Choice bestInverse(const RampCoster& coster, const WindowRange& window, std::size_t p, int x, int y,
-                   float side, std::vector<float>& scratch) {
+                   float side, bool unconfirmed_peak, std::vector<float>& scratch) {
     // A side the neighbours agree with within the margin no swept depth can beat.
     const float side_cost = side > 0 ? coster.cost(x, y, side, scratch) : 0.0f;
     if (side > 0 && !(side_cost > kSideMargin)) return {side, false};
-    const float lo = window.lo[p], hi = lo + kThinReach * (window.hi[p] - lo);
-    std::array<float, kSweepSteps> costs{};
+    const float reach = unconfirmed_peak ? kPeakReach : kThinReach;
+    const int steps = unconfirmed_peak ? kPeakSweepSteps : kSweepSteps;
+    const float lo = window.lo[p], hi = lo + reach * (window.hi[p] - lo);
+    std::array<float, kPeakSweepSteps> costs{};
     int best = -1;
-    const float step = (hi - lo) / float(kSweepSteps - 1);
-    for (int k = 0; k < kSweepSteps; ++k) {
+    const float step = (hi - lo) / float(steps - 1);
+    for (int k = 0; k < steps; ++k) {
         costs[std::size_t(k)] = coster.cost(x, y, lo + step * float(k), scratch);
         if (std::isfinite(costs[std::size_t(k)]) &&
             (best < 0 || costs[std::size_t(k)] < costs[std::size_t(best)])) {
@@ -418,7 +428,7 @@ Choice bestInverse(const RampCoster& coster, const WindowRange& window, std::siz
     if (side > 0 && !(side_cost > best_cost + kSideMargin)) return {side, false};
     int first = best, last = best;
     while (first > 0 && costs[std::size_t(first - 1)] <= best_cost + kPlateau) --first;
-    while (last + 1 < kSweepSteps && costs[std::size_t(last + 1)] <= best_cost + kPlateau) ++last;
+    while (last + 1 < steps && costs[std::size_t(last + 1)] <= best_cost + kPlateau) ++last;
     const float chosen = lo + step * 0.5f * float(first + last);
     if (best_cost <= kMaxCost) {
         return {chosen, true, lo + step * (float(first) - 0.5f), lo + step * (float(last) + 0.5f)};
@@ -501,6 +511,11 @@ std::vector<DepthRepairResult> repairedDepths(const LightField& lf, const DepthR
         const RampCoster coster(lf, images, analyses, int(i),
                                 vd::analysisNeighbours(cameras, int(i), neighbourhood));
         std::vector<float> repaired = a.inverse;
+        std::vector<float> reliable = a.inverse;
+        for (std::size_t p = 0; p < reliable.size(); ++p) {
+            if (a.ramp[p]) reliable[p] = 0;
+        }
+        const std::vector<float> reliable_hi = windowRange(reliable, w, h, kRun - 1).hi;
         std::vector<Choice> choices(repaired.size());
         tbb::parallel_for(0, h, [&](int y) {
             std::vector<std::array<float, 2>> candidates;
@@ -510,7 +525,10 @@ std::vector<DepthRepairResult> repairedDepths(const LightField& lf, const DepthR
                 if (!a.ramp[p]) continue;
                 const float side =
                     sideOf(a.inverse, a.ramp, images[i].rgb, w, h, x, y, s, candidates);
-                choices[p] = bestInverse(coster, a.window, p, x, y, side, scratch);
+                const bool unconfirmed_peak =
+                    !sameSurface(reliable_hi[p], a.window.hi[p], s.edge_threshold);
+                choices[p] =
+                    bestInverse(coster, a.window, p, x, y, side, unconfirmed_peak, scratch);
                 repaired[p] = choices[p].inverse;
             }
         });

@@ -39,12 +39,11 @@ std::uint32_t crc32Update(std::uint32_t crc, const unsigned char* data, std::siz
 
 enum class Format { Png, Exr, Other };
 
-// The format a file's first bytes announce.
-Format formatOf(const fs::path& file) {
+// The format a file's first 8 bytes announce; `in` is left just past them.
+Format formatOf(std::istream& in) {
     static const unsigned char kPngSignature[8] = {0x89, 'P', 'N', 'G', '\r', '\n', 0x1a, '\n'};
     static const unsigned char kExrMagic[4] = {0x76, 0x2f, 0x31, 0x01};
     unsigned char head[8];
-    std::ifstream in(file, std::ios::binary);
     if (!in.read(reinterpret_cast<char*>(head), 8)) return Format::Other;
     if (std::memcmp(head, kPngSignature, 8) == 0) return Format::Png;
     if (std::memcmp(head, kExrMagic, 4) == 0) return Format::Exr;
@@ -53,10 +52,8 @@ Format formatOf(const fs::path& file) {
 
 // The chunk structure of a PNG (lengths, CRCs, IHDR first, IEND last) is checked first,
 // streaming, without allocating what the file declares, so that a truncated or corrupt file is
-// refused with what is wrong with it.
-void checkPngChunks(const fs::path& file, const std::string& field) {
-    std::ifstream in(file, std::ios::binary);
-    in.seekg(8);  // past the signature
+// refused with what is wrong with it. `in` stands just past the signature.
+void checkPngChunks(std::istream& in, const fs::path& file, const std::string& field) {
     unsigned char head[8];
     const auto bigEndian = [](const unsigned char* b) {
         return std::uint32_t(b[0]) << 24 | std::uint32_t(b[1]) << 16 | std::uint32_t(b[2]) << 8 |
@@ -95,13 +92,10 @@ void checkPngChunks(const fs::path& file, const std::string& field) {
 // OpenEXR allocates every header attribute at the size the file declares before reading it,
 // so a few bytes declaring a huge attribute cost gigabytes. The attributes of an EXR file's
 // first header are therefore checked against the bytes the file holds. Anything that does not
-// parse as such a header is left to the reader.
-void checkExrHeader(const fs::path& file, const std::string& field) {
-    std::ifstream in(file, std::ios::binary);
-    in.seekg(8);  // past the magic number and version
-    std::error_code ec;
-    const auto file_size = fs::file_size(file, ec);
-    if (ec) return;
+// parse as such a header is left to the reader. `in` stands just past the magic number and
+// version.
+void checkExrHeader(std::istream& in, std::uintmax_t file_size, const fs::path& file,
+                    const std::string& field) {
     const auto readName = [&](std::string& name) {
         name.clear();
         for (char c; in.get(c);) {
@@ -137,7 +131,8 @@ StoredImage readImageFile(const fs::path& file, const std::string& field,
         throw Error(file.string(), field, "",
                     fs::exists(file, ec) ? "not a regular file" : "file not found");
     }
-    if (fs::file_size(file, ec) == 0) throw Error(file.string(), field, "", "empty file");
+    const std::uintmax_t file_size = fs::file_size(file, ec);  // uintmax_t(-1) on error
+    if (file_size == 0) throw Error(file.string(), field, "", "empty file");
     const codec::Accept accept = [&](const ImageHeader& header, bool flat) {
         const std::string size = sizeText(header.width, header.height);
         if (header.width <= 0 || header.height <= 0 || header.channels <= 0 || !flat) {
@@ -151,12 +146,14 @@ StoredImage readImageFile(const fs::path& file, const std::string& field,
         }
         if (check) check(header);
     };
-    switch (formatOf(file)) {
+    // One stream for the signature and the structural checks; the codecs open their own.
+    std::ifstream in(file, std::ios::binary);
+    switch (formatOf(in)) {
         case Format::Png:
-            checkPngChunks(file, field);
+            checkPngChunks(in, file, field);
             return codec::readPng(file, field, accept);
         case Format::Exr:
-            checkExrHeader(file, field);
+            checkExrHeader(in, file_size, file, field);
             return codec::readExr(file, field, accept);
         case Format::Other:
             break;

@@ -26,8 +26,8 @@ constexpr float kStraightSide = 0.1f;
 // peak above the background (a 3-pixel line under a blur of σ 1.5 keeps 38 % of it)...
 constexpr float kThinReach = 3.0f;
 constexpr int kSweepSteps = 96;
-// ... and up to this many times where no reliable pixel of the neighbourhood is as near as its
-// nearest ramp pixel, a peak of a line too thin to have reliable pixels of its own (a 1-pixel
+// ... and up to this many times where no reliable pixel of the neighbourhood lies on the surface
+// of its nearest pixel, a peak of a line too thin to have reliable pixels of its own (a 1-pixel
 // line keeps 1 / (√(2π) σ) of its rise: 27 % under σ 1.5, 20 % under σ 2). The sweep takes
 // proportionally more steps there, at the same spacing.
 constexpr float kPeakReach = 5.0f;
@@ -400,10 +400,9 @@ struct Choice {
 // The inverse depth the neighbours' colours agree with best over a sweep of the ramp range (from
 // the farthest of the pixel's 9 × 9 neighbourhood to kThinReach times its rise above it, or
 // kPeakReach at an unconfirmed peak, since a thin object's blurred peak falls short of its own
-// depth): the middle of the run of steps about
-// the best that are as good within kPlateau (a uniformly coloured object matches over a range of
-// depths). The colour-guided side where it is about as good (the neighbours cannot tell on
-// uniform colour). 0 where neither is known.
+// depth): the middle of the run of steps about the best that are as good within kPlateau (a
+// uniformly coloured object matches over a range of depths). The colour-guided side where it is
+// about as good (the neighbours cannot tell on uniform colour). 0 where neither is known.
 Choice bestInverse(const RampCoster& coster, const WindowRange& window, std::size_t p, int x, int y,
                    float side, bool unconfirmed_peak, std::vector<float>& scratch) {
     // A side the neighbours agree with within the margin no swept depth can beat.
